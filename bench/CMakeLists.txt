@@ -1,0 +1,1 @@
+# Benchmarks (Google Benchmark) — see docs/benchmarks.md
