@@ -1,0 +1,113 @@
+#include "hexsheet/hex/quality_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace hexsheet {
+
+std::optional<AcceptableRange> hex_acceptable_range(std::string_view metric) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    struct Row { std::string_view name; double low, high; };
+    // Verdict User Manual (2007), the acceptable column of each hex metric's table.
+    static constexpr Row rows[] = {
+        {"volume", 0, inf}, {"jacobian", 0, inf}, {"scaled_jacobian", 0.5, 1}, {"condition", 1, 3},
+        {"shape", 0.3, 1}, {"shear", 0.3, 1}, {"max_edge_ratio", 1, 1.3}, {"max_aspect_frobenius", 1, 3},
+        {"med_aspect_frobenius", 1, 3}, {"oddy", 0, 0.5}, {"skew", 0, 0.5}, {"taper", 0, 0.5},
+        {"stretch", 0.25, 1}, {"diagonal", 0.65, 1}, {"distortion", 0.5, 1}, {"relative_size_squared", 0.5, 1},
+        {"shape_and_size", 0.2, 1}, {"shear_and_size", 0.2, 1},
+    };
+    for (const Row& r : rows)
+        if (r.name == metric) return AcceptableRange{r.low, r.high};
+    return std::nullopt;
+}
+
+double mean_cell_volume(const HexMesh& mesh) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (Cell c : mesh.cells()) { sum += hex_volume(mesh.cell_points(c)); ++n; }
+    return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+std::vector<HexMetrics> cell_metrics(const HexMesh& mesh) {
+    const double average = mean_cell_volume(mesh);
+    std::vector<HexMetrics> out;
+    out.reserve(mesh.cell_count());
+    for (Cell c : mesh.cells()) out.push_back(hex_metrics(mesh.cell_points(c), average));
+    return out;
+}
+
+std::vector<HexMetrics> cell_metrics(std::span<const Vec3> points, std::span<const std::array<std::int32_t, 8>> hexes, double* mean_volume) {
+    auto corners = [&](const std::array<std::int32_t, 8>& h) {
+        HexPoints p;
+        for (int i = 0; i < 8; ++i) {
+            if (h[i] < 0 || static_cast<std::size_t>(h[i]) >= points.size())
+                throw std::invalid_argument("cell_metrics: point index " + std::to_string(h[i]) + " out of range");
+            p[i] = points[static_cast<std::size_t>(h[i])];
+        }
+        return p;
+    };
+    double sum = 0;
+    for (const auto& h : hexes) sum += hex_volume(corners(h));
+    const double average = hexes.empty() ? 0.0 : sum / static_cast<double>(hexes.size());
+    if (mean_volume) *mean_volume = average;
+    std::vector<HexMetrics> out;
+    out.reserve(hexes.size());
+    for (const auto& h : hexes) out.push_back(hex_metrics(corners(h), average));
+    return out;
+}
+
+const MetricSummary* QualitySummary::find(std::string_view name) const {
+    for (const auto& m : metrics) if (m.name == name) return &m;
+    return nullptr;
+}
+
+QualitySummary summarize_quality(const std::vector<HexMetrics>& metrics, double mean_volume, std::size_t bins) {
+    QualitySummary s;
+    s.cells = metrics.size();
+    s.mean_volume = mean_volume;
+    for (const HexMetrics& m : metrics) s.inverted += m.jacobian <= 0 ? 1 : 0;
+    constexpr double sentinel = 1e30;
+    for (std::size_t k = 0; k < hex_metric_names.size(); ++k) {
+        MetricSummary ms;
+        ms.name = hex_metric_names[k];
+        ms.acceptable = hex_acceptable_range(ms.name);
+        double sum = 0;
+        ms.min = std::numeric_limits<double>::infinity();
+        ms.max = -std::numeric_limits<double>::infinity();
+        for (const HexMetrics& m : metrics) {
+            double v = hex_metric_value(m, k);
+            if (std::isnan(v)) { ++ms.nans; continue; }
+            if (ms.acceptable && v >= ms.acceptable->low && v <= ms.acceptable->high) ++ms.in_acceptable;
+            if (std::abs(v) >= sentinel) { ++ms.sentinels; continue; }
+            ++ms.finite;
+            sum += v;
+            ms.min = std::min(ms.min, v);
+            ms.max = std::max(ms.max, v);
+        }
+        if (ms.finite == 0) { ms.min = ms.max = ms.mean = std::numeric_limits<double>::quiet_NaN(); }
+        else {
+            ms.mean = sum / static_cast<double>(ms.finite);
+            if (bins > 0) {
+                ms.histogram.assign(bins, 0);
+                const double width = (ms.max - ms.min) / static_cast<double>(bins);
+                for (const HexMetrics& m : metrics) {
+                    double v = hex_metric_value(m, k);
+                    if (std::isnan(v) || std::abs(v) >= sentinel) continue;
+                    std::size_t b = width > 0 ? static_cast<std::size_t>((v - ms.min) / width) : 0;
+                    ms.histogram[std::min(b, bins - 1)]++;
+                }
+            }
+        }
+        s.metrics.push_back(ms);
+    }
+    return s;
+}
+
+QualitySummary summarize_quality(const HexMesh& mesh, std::size_t bins) {
+    return summarize_quality(cell_metrics(mesh), mean_cell_volume(mesh), bins);
+}
+
+}  // namespace hexsheet
