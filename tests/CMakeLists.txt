@@ -10,3 +10,19 @@ target_compile_definitions(hex_tests PRIVATE
   HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}"
   HEXSHEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hex_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXSHEET_CLI=$<TARGET_FILE:hexsheet>")
+
+# End-to-end tests of the hexsheet command.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(tools_tests tools/hexsheet_cli_test.cpp)
+target_link_libraries(tools_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hexsheet_warnings)
+target_compile_definitions(tools_tests PRIVATE
+  HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(tools_tests hexsheet)
+gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXSHEET_CLI=$<TARGET_FILE:hexsheet>")
+
+# The installed package works with find_package(hexsheet) from a separate project.
+# (Not in the sanitizer build: the example is built without sanitizers.)
+if(NOT HEXSHEET_SANITIZE)
+  add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_use.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
+endif()

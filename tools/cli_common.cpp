@@ -37,7 +37,11 @@ ImportedMesh load_mesh(const std::string& path) {
 void save_volume(const std::string& path, const VolumeData& data, const WriteOptions& options) {
     progress("writing " + path);
     Status written = write_volume(path, data, options);
-    if (!written) throw Failure{exit_failed, written.error().message};
+    if (!written) {
+        // An output format we cannot write is a usage error; anything else is a failed write.
+        int code = written.error().code == ErrorCode::unsupported ? exit_bad_input : exit_failed;
+        throw Failure{code, written.error().message};
+    }
 }
 
 void add_write_options(CLI::App& command, WriteOptions& options) {
