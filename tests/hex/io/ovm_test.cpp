@@ -395,5 +395,27 @@ TEST(OvmErrors, HeaderAndProperties) {
     EXPECT_EQ(r.value().point_data.size(), 1u);
 }
 
+// What the fuzzer checks, run systematically on the cube: every prefix and every file with one
+// line removed gives a mesh or an error naming the file and a line, never a crash.
+TEST(OvmErrors, EveryPrefixAndEveryDroppedLine) {
+    const auto lines = cube_lines();
+    const std::string text = join(lines);
+    auto check = [](const std::string& input) {
+        auto r = parse_ovm(input, "cube.ovm");
+        if (!r.ok()) {
+            EXPECT_EQ(r.error().message.rfind("cube.ovm: line ", 0), 0u) << r.error().message;
+            return;
+        }
+        for (const auto& h : r.value().hexes)
+            for (std::int32_t v : h) EXPECT_LT(static_cast<std::size_t>(v), r.value().points.size());
+    };
+    for (std::size_t n = 0; n < text.size(); ++n) check(text.substr(0, n));
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+        auto fewer = lines;
+        fewer.erase(fewer.begin() + static_cast<std::ptrdiff_t>(i));
+        check(join(fewer));
+    }
+}
+
 }  // namespace
 }  // namespace hexsheet
