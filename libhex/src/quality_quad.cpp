@@ -4,6 +4,16 @@
 // (V_QuadMetric.cpp), written afresh. Where an expression looks roundabout (dividing corner
 // areas by scale*scale instead of rescaling the points, clamping with fmin/fmax), it is
 // because Verdict does it that way and the results must agree to the last few bits.
+// Verdict's reference values come from a build without fused multiply-add; contracting a*b+c
+// into an FMA changes the last bits and flips the degeneracy tests of near-flat elements. Keep
+// every operation separately rounded even when the project is built with -march=native.
+// (Placed before the includes so that it also covers the inline Vec3 operations.)
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include <hexsheet/hex/quality_quad.h>
 
 #include "quality_tri_detail.h"
