@@ -9,6 +9,12 @@ target_include_directories(hexsheet_hex
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hexsheet_hex PRIVATE $<BUILD_INTERFACE:hexsheet_warnings>)
+# The Verdict-exact metrics depend on the order of floating-point operations: no fused multiply-add.
+target_compile_options(hexsheet_hex PRIVATE -ffp-contract=off)
+
+# zlib: compressed VTU payloads (vtkZLibDataCompressor), as meshio and ParaView write by default.
+find_package(ZLIB REQUIRED)
+target_link_libraries(hexsheet_hex PRIVATE ZLIB::ZLIB)
 
 # Exodus II writer: Debian's libexodusii-dev (SEACAS exodus, on netCDF).
 find_path(EXODUS_INCLUDE_DIR exodusII.h PATH_SUFFIXES exodusii)

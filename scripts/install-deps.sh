@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libopenmesh-dev libceres-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libexodusii-dev libnetcdf-dev
+  libexodusii-dev libnetcdf-dev zlib1g-dev
   clang-14 libclang-rt-14-dev
   python3 python3-meshio python3-netcdf4 gmsh
 )

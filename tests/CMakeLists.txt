@@ -3,7 +3,8 @@ include(GoogleTest)
 # One test program per library; the test tree mirrors the source tree.
 file(GLOB HEXSHEET_HEX_TESTS CONFIGURE_DEPENDS hex/*_test.cpp hex/io/*_test.cpp hex/regression_*.cpp)
 add_executable(hex_tests ${HEXSHEET_HEX_TESTS})
-target_link_libraries(hex_tests PRIVATE hexsheet::hex GTest::gtest_main hexsheet_warnings)
+find_package(ZLIB REQUIRED)
+target_link_libraries(hex_tests PRIVATE hexsheet::hex GTest::gtest_main ZLIB::ZLIB hexsheet_warnings)
 target_include_directories(hex_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libhex/src)
 target_compile_definitions(hex_tests PRIVATE
   HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

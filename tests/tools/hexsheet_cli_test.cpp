@@ -15,7 +15,7 @@
 
 namespace {
 
-struct Run {
+struct CommandResult {
     int status = -1;
     std::string out;
 };
@@ -26,8 +26,8 @@ std::string cli() {
 }
 
 /// Runs the command with arguments (stderr discarded); returns exit status and stdout.
-Run run(const std::string& arguments) {
-    Run r;
+CommandResult run(const std::string& arguments) {
+    CommandResult r;
     std::string command = cli() + " -q " + arguments + " 2>/dev/null";
     FILE* pipe = popen(command.c_str(), "r");
     if (!pipe) return r;
@@ -80,7 +80,7 @@ double number(const std::string& s) {
 TEST(HexsheetCli, HelpAndBadUsage) {
     EXPECT_EQ(run("--help").status, 0);
     for (const char* sub : {"info", "check", "quality", "convert", "grid"}) {
-        Run r = run(std::string(sub) + " --help");
+        CommandResult r = run(std::string(sub) + " --help");
         EXPECT_EQ(r.status, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
     }
@@ -99,7 +99,7 @@ TEST(HexsheetCli, GridInfoAndCheck) {
     auto dir = temp_dir();
     std::string grid = (dir / "g.vtu").string();
     ASSERT_EQ(run("grid --dims 3 4 5 --box 0 0 0 3 8 1 -o " + grid).status, 0);
-    Run info = run("info " + grid + " --json");
+    CommandResult info = run("info " + grid + " --json");
     ASSERT_EQ(info.status, 0);
     auto j = nlohmann::json::parse(info.out);
     EXPECT_EQ(j["vertices"], 4 * 5 * 6);
@@ -109,7 +109,7 @@ TEST(HexsheetCli, GridInfoAndCheck) {
     EXPECT_EQ(j["boundary_faces"], 2 * (12 + 20 + 15));
     EXPECT_DOUBLE_EQ(j["bounding_box"]["max"][1].get<double>(), 8.0);
     EXPECT_EQ(run("check " + grid).status, 0);
-    Run json = run("check " + grid + " --json");
+    CommandResult json = run("check " + grid + " --json");
     EXPECT_TRUE(nlohmann::json::parse(json.out)["ok"].get<bool>());
 }
 
@@ -119,7 +119,7 @@ TEST(HexsheetCli, CheckReportsInvertedAndNonConformal) {
     std::ofstream(dir / "inv.vtk") << "# vtk DataFile Version 4.2\nx\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 8 double\n"
                                       "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1\n"
                                       "CELLS 1 9\n8 0 3 2 1 4 7 6 5\nCELL_TYPES 1\n12\n";
-    Run r = run("check " + (dir / "inv.vtk").string() + " --json");
+    CommandResult r = run("check " + (dir / "inv.vtk").string() + " --json");
     EXPECT_EQ(r.status, 1);
     auto j = nlohmann::json::parse(r.out);
     EXPECT_FALSE(j["ok"].get<bool>());
@@ -155,7 +155,7 @@ TEST(HexsheetCli, QualityCellsCsvMatchesVerdict) {
         vtk << "CELL_TYPES " << verdict.rows.size() << "\n";
         for (std::size_t c = 0; c < verdict.rows.size(); ++c) vtk << "12\n";
     }
-    Run r = run("quality " + (dir / "verdict.vtk").string() + " --cells-csv " + (dir / "cells.csv").string());
+    CommandResult r = run("quality " + (dir / "verdict.vtk").string() + " --cells-csv " + (dir / "cells.csv").string());
     ASSERT_EQ(r.status, 0) << r.out;
     Table ours = read_csv(dir / "cells.csv");
     ASSERT_EQ(ours.rows.size(), verdict.rows.size());
@@ -184,7 +184,7 @@ TEST(HexsheetCli, QualityCellsCsvMatchesVerdict) {
     EXPECT_GT(compared, 20u * verdict.rows.size());
     for (std::size_t row = 0; row < ours.rows.size(); ++row) EXPECT_EQ(ours.rows[row][0], std::to_string(row));
     // The summary counts inverted hexes.
-    Run json = run("quality " + (dir / "verdict.vtk").string() + " --json");
+    CommandResult json = run("quality " + (dir / "verdict.vtk").string() + " --json");
     ASSERT_EQ(json.status, 0);
     auto j = nlohmann::json::parse(json.out);
     EXPECT_EQ(j["cells"], verdict.rows.size());
@@ -204,7 +204,7 @@ TEST(HexsheetCli, ConvertBetweenEveryFormatPair) {
             std::string b = (dir / ("b_" + from + "." + to)).string();
             ASSERT_EQ(run("convert " + a + " -o " + b + " --binary").status, 0) << from << " -> " << to;
             if (std::string(to) == "inp" || std::string(to) == "exo") continue;
-            Run info = run("info " + b + " --json");
+            CommandResult info = run("info " + b + " --json");
             ASSERT_EQ(info.status, 0) << b;
             auto j = nlohmann::json::parse(info.out);
             EXPECT_EQ(j["cells"], 12) << b;

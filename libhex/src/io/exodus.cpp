@@ -67,7 +67,7 @@ std::vector<Variable> make_variables(const std::vector<DataArray>& arrays, const
         if (&a == skip) continue;
         for (int c = 0; c < a.components; ++c) {
             std::string name = a.name;
-            if (a.components == 2 || a.components == 3) name += std::string("_") + "XYZ"[c];
+            if (a.components == 2 || a.components == 3) name.append({'_', "XYZ"[c]});
             else if (a.components > 3) name += "_" + std::to_string(c);
             vars.push_back({&a, c, name});
         }

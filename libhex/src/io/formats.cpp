@@ -162,6 +162,7 @@ Status write_volume(const std::filesystem::path& path, const VolumeData& data, c
         return commit_temporary(temporary, path);
     }
     std::string bytes;
+    try {
     switch (*format) {
         case MeshFormat::vtk_legacy: bytes = format_vtk_legacy(data, options); break;
         case MeshFormat::vtu: bytes = format_vtu(data, options); break;
@@ -170,6 +171,10 @@ Status write_volume(const std::filesystem::path& path, const VolumeData& data, c
         case MeshFormat::ovm: bytes = format_ovm(data, options); break;
         case MeshFormat::abaqus: bytes = format_abaqus(data, options); break;
         case MeshFormat::exodus: break;
+    }
+    } catch (const std::invalid_argument& e) {
+        // A mesh the format cannot represent (e.g. a collapsed hex in OVM): nothing was written.
+        return make_error(ErrorCode::invalid, path.string() + ": " + e.what());
     }
     return write_bytes_atomically(path, bytes);
 }
