@@ -3,7 +3,7 @@ find_package(CLI11 CONFIG QUIET)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(hexsheet main.cpp cli_common.cpp command_info.cpp command_check.cpp command_quality.cpp
-  command_convert.cpp command_grid.cpp)
+  command_convert.cpp command_grid.cpp command_dual.cpp)
 target_include_directories(hexsheet PRIVATE ${CLI11_INCLUDE_DIR})
 target_link_libraries(hexsheet PRIVATE hexsheet::hex nlohmann_json::nlohmann_json hexsheet_warnings)
 install(TARGETS hexsheet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -64,5 +64,7 @@ void register_check(CLI::App& app);
 void register_quality(CLI::App& app);
 void register_convert(CLI::App& app);
 void register_grid(CLI::App& app);
+void register_sheets(CLI::App& app);
+void register_chords(CLI::App& app);
 
 }  // namespace hexsheet::cli

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     register_quality(app);
     register_convert(app);
     register_grid(app);
+    register_sheets(app);
+    register_chords(app);
     CLI::App* help = app.add_subcommand("help", "Show this help");
     help->callback([&app]() { std::cout << app.help(); });
     try {

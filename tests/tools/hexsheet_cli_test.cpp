@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -79,7 +80,7 @@ double number(const std::string& s) {
 
 TEST(HexsheetCli, HelpAndBadUsage) {
     EXPECT_EQ(run("--help").status, 0);
-    for (const char* sub : {"info", "check", "quality", "convert", "grid"}) {
+    for (const char* sub : {"info", "check", "quality", "convert", "grid", "sheets", "chords", "help"}) {
         CommandResult r = run(std::string(sub) + " --help");
         EXPECT_EQ(r.status, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -190,6 +191,33 @@ TEST(HexsheetCli, QualityCellsCsvMatchesVerdict) {
     EXPECT_EQ(j["cells"], verdict.rows.size());
     EXPECT_GT(j["inverted"].get<int>(), 0);
     EXPECT_TRUE(j["metrics"].contains("scaled_jacobian"));
+}
+
+TEST(HexsheetCli, SheetsAndChordsOfAGrid) {
+    auto dir = temp_dir();
+    std::string grid = (dir / "g.vtk").string();
+    ASSERT_EQ(run("grid --dims 2 3 4 -o " + grid).status, 0);
+    CommandResult sheets = run("sheets " + grid + " --json --write " + (dir / "sheets.vtu").string());
+    ASSERT_EQ(sheets.status, 0);
+    auto j = nlohmann::json::parse(sheets.out);
+    ASSERT_EQ(j["sheets"].size(), 2u + 3u + 4u);
+    int hexes = 0;
+    for (const auto& s : j["sheets"]) {
+        EXPECT_FALSE(s["closed"].get<bool>());
+        EXPECT_TRUE(s["boundary"].get<bool>());
+        EXPECT_FALSE(s["self_intersecting"].get<bool>());
+        EXPECT_GT(s["edges"].get<int>(), 0);
+        hexes += s["hexes"].get<int>();
+    }
+    EXPECT_EQ(hexes, 3 * 24);
+    EXPECT_EQ(j["sheets"][0]["id"], 0);
+    auto info = nlohmann::json::parse(run("info " + (dir / "sheets.vtu").string() + " --json").out);
+    EXPECT_NE(std::find(info["cell_data"].begin(), info["cell_data"].end(), "sheet_2"), info["cell_data"].end());
+    CommandResult chords = run("chords " + grid + " --json");
+    ASSERT_EQ(chords.status, 0);
+    auto c = nlohmann::json::parse(chords.out);
+    ASSERT_EQ(c["chords"].size(), 2u * 3u + 3u * 4u + 2u * 4u);
+    for (const auto& x : c["chords"]) EXPECT_EQ(x["faces"].get<int>(), x["hexes"].get<int>() + 1);
 }
 
 TEST(HexsheetCli, ConvertBetweenEveryFormatPair) {
