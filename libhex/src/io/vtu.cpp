@@ -680,9 +680,12 @@ std::string xml_escape(const std::string& s) {
             case '>': out += "&gt;"; break;
             case '"': out += "&quot;"; break;
             case '\'': out += "&apos;"; break;
+            case '\t': out += "&#9;"; break;
+            case '\n': out += "&#10;"; break;
+            case '\r': out += "&#13;"; break;
             default:
-                if (static_cast<unsigned char>(c) < 32) out += "&#" + std::to_string(static_cast<unsigned char>(c)) + ";";
-                else out.push_back(c);
+                // XML 1.0 cannot carry other control characters at all, not even as &#N;.
+                out.push_back(static_cast<unsigned char>(c) < 32 ? '_' : c);
         }
     }
     return out;

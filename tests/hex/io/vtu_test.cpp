@@ -95,6 +95,22 @@ TEST_P(VtuFormat, MeshioReadsOurFile) {
 INSTANTIATE_TEST_SUITE_P(AsciiAndAppended, VtuFormat, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? std::string("appended") : std::string("ascii"); });
 
+// Found by fuzz/vtu_fuzz.cpp: a name with a NUL (which the reader accepts inside an attribute)
+// was written as "&#0;", which no XML parser accepts, so our own output did not read back.
+TEST(Vtu, RegressionControlCharactersInNamesAreWrittenAsValidXml) {
+    VolumeData d = make_test_volume(1, 1, 1);
+    d.cell_data[0].name = std::string("ma\0t\x01\ta", 7);
+    for (bool binary : {false, true}) {
+        WriteOptions o;
+        o.binary = binary;
+        std::string text = format_vtu(d, o);
+        EXPECT_EQ(text.find("&#0;"), std::string::npos);
+        auto r = parse_vtu(text, "names.vtu");
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        EXPECT_NE(r.value().find_cell_data("ma_t_\ta"), nullptr);
+    }
+}
+
 TEST(Vtu, WriterRejectsInconsistentData) {
     VolumeData d = make_test_volume(1, 1, 1);
     d.points[2].y = std::nan("");
