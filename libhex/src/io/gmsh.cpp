@@ -157,7 +157,7 @@ struct DataSection {
 
 class MshReader {
 public:
-    explicit MshReader(std::string_view text) : text_(text), scanner_(text) {}
+    explicit MshReader(std::string_view text) : text_(text), scanner_(text), data_budget_(text.size() + data_allowance) {}
 
     VolumeData read() {
         try {
@@ -600,6 +600,16 @@ private:
         auto it = sections.find(name);
         bool keep = true;
         if (it == sections.end()) {
+            // Each named array is dense (one entry per node or hex) even when the section lists
+            // a few entries, so many small sections could otherwise ask for far more memory than
+            // the file holds: the arrays together may have as many values as the file has bytes,
+            // plus 8 Mi.
+            std::uint64_t needed = static_cast<std::uint64_t>(entities) * comps;
+            if (needed > data_budget_)
+                unsupported(where() + std::string(section) + " '" + TextScanner::shorten(name) +
+                            "' would take the data arrays past " + std::to_string(text_.size() + data_allowance) +
+                            " values, more than a file of this size justifies");
+            data_budget_ -= needed;
             DataSection s;
             s.array.name = name;
             s.array.components = static_cast<int>(components);
@@ -682,8 +692,11 @@ private:
         return d;
     }
 
+    static constexpr std::uint64_t data_allowance = std::uint64_t{1} << 23;
+
     std::string_view text_;
     TextScanner scanner_;
+    std::uint64_t data_budget_;  ///< values the data arrays may still take
     int version_ = 4;
     bool binary_ = false;
     bool swap_ = false;

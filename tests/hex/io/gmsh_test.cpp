@@ -381,6 +381,20 @@ TEST(MshRead, MalformedInputIsRejectedWithLocation) {
     }
 }
 
+// Found by review after fuzzing (fuzz inputs are too small to show it): thousands of tiny
+// $NodeData sections, each naming a dense array of 1024 components, used to allocate
+// nodes x 1024 doubles apiece, far more memory than the file holds.
+TEST(MshRead, RegressionManySmallDataSectionsDoNotAllocateWithoutBound) {
+    std::string text = one_hex_ascii;
+    for (int i = 0; i < 2000; ++i)
+        text += "$NodeData\n1\n\"f" + std::to_string(i) + "\"\n0\n3\n0\n1024\n0\n$EndNodeData\n";
+    Result<VolumeData> r = parse_msh(text, "many.msh");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().code, ErrorCode::unsupported);
+    EXPECT_NE(r.error().message.find("many.msh: line "), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("more than a file of this size justifies"), std::string::npos) << r.error().message;
+}
+
 TEST(MshRead, EveryTruncationFailsCleanly) {
     VolumeData d = make_test_volume(1, 2, 1);
     for (bool binary : {false, true}) {
