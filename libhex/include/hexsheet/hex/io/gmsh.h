@@ -15,7 +15,9 @@
 //   - $ElementData and $NodeData sections become cell and point data named by their first string
 //     tag. Only the first time step of each name is kept; entities the section does not list get
 //     0. Values for skipped (lower-dimensional) elements are ignored. A $ElementData named
-//     "material" replaces the material derived from the entities.
+//     "material" replaces the material derived from the entities. The data arrays together may
+//     hold at most (file size in bytes + 8 Mi) values (a guard against many tiny sections each
+//     naming a dense array); beyond that the read is ErrorCode::unsupported.
 //   - $PhysicalNames, $Entities (for the physical tags), parametric node coordinates and any
 //     unknown section are read and skipped; $PartitionedEntities is ErrorCode::unsupported.
 //   - binary files must have data-size 8; the endianness int of $MeshFormat selects byte
