@@ -19,6 +19,14 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Installed programs find the installed libraries.
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+if(HEXSHEET_BUILD_FUZZ)
+  # Coverage instrumentation and sanitizers everywhere; the fuzz targets add libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(HEXSHEET_BUILD_TESTS OFF)
+  set(HEXSHEET_BUILD_BENCH OFF)
+endif()
+
 if(HEXSHEET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -29,6 +37,7 @@ add_library(hexsheet_warnings INTERFACE)
 target_compile_options(hexsheet_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(libhex)
+add_subdirectory(libsheet)
 add_subdirectory(tools)
 
 if(HEXSHEET_BUILD_TESTS)

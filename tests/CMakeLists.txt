@@ -27,3 +27,10 @@ if(NOT HEXSHEET_SANITIZE)
   add_test(NAME install_and_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_use.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install_and_find_package PROPERTIES TIMEOUT 600)
 endif()
+
+# libsheet: the topology operations.
+file(GLOB HEXSHEET_SHEET_TESTS CONFIGURE_DEPENDS sheet/*_test.cpp sheet/regression_*.cpp)
+add_executable(sheet_tests ${HEXSHEET_SHEET_TESTS})
+target_link_libraries(sheet_tests PRIVATE hexsheet::sheet GTest::gtest_main hexsheet_warnings)
+target_include_directories(sheet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(sheet_tests DISCOVERY_TIMEOUT 60)

@@ -33,6 +33,8 @@ public:
     virtual void reserve(std::size_t n) = 0;
     /// Keeps the entries listed in `kept` (old indices, increasing), in that order.
     virtual void compact(const std::vector<std::int32_t>& kept) = 0;
+    /// Copies entry `from` to entry `to`.
+    virtual void copy_entry(std::size_t from, std::size_t to) = 0;
     virtual const std::type_info& type() const = 0;
     virtual std::unique_ptr<PropertyArrayBase> clone() const = 0;
     const std::string& name() const { return name_; }
@@ -56,6 +58,7 @@ public:
         for (std::int32_t old : kept) data_[out++] = data_[static_cast<std::size_t>(old)];
         data_.resize(out);
     }
+    void copy_entry(std::size_t from, std::size_t to) override { data_[to] = data_[from]; }
     const std::type_info& type() const override { return typeid(T); }
     std::unique_ptr<PropertyArrayBase> clone() const override { return std::make_unique<PropertyArray<T>>(*this); }
     std::vector<T>& data() { return data_; }
@@ -141,6 +144,14 @@ public:
     const std::type_info* type_of(std::string_view name) const {
         auto* b = find_base(name);
         return b ? &b->type() : nullptr;
+    }
+
+    /// Copies every user property's value from entity `from` to entity `to` (not the built-in
+    /// connectivity): how an edit hands a cell's material and other data to the cell replacing it.
+    void copy_user_values(H from, H to) {
+        for (auto& a : arrays_)
+            if (!a->builtin())
+                a->copy_entry(static_cast<std::size_t>(from.idx()), static_cast<std::size_t>(to.idx()));
     }
 
     std::size_t size() const { return size_; }

@@ -1,0 +1,12 @@
+# libFuzzer targets, one per reader. Configure with clang:
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DHEXSHEET_BUILD_FUZZ=ON
+# and run, e.g.: build-fuzz/fuzz/vtu_fuzz -max_total_time=180 corpus/   (scripts/fuzz.sh does all)
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "HEXSHEET_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+endif()
+foreach(reader vtk_legacy vtu gmsh medit ovm)
+  add_executable(${reader}_fuzz ${reader}_fuzz.cpp)
+  target_link_libraries(${reader}_fuzz PRIVATE hexsheet::hex)
+  target_include_directories(${reader}_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/libhex/src)
+  target_link_options(${reader}_fuzz PRIVATE -fsanitize=fuzzer)
+endforeach()
