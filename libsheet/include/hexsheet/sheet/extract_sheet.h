@@ -7,23 +7,14 @@
 
 #include "hexsheet/hex/mesh.h"
 #include "hexsheet/hex/result.h"
+#include "hexsheet/sheet/vertex_merge.h"
 
 namespace hexsheet {
 
-struct ExtractOptions {
-    /// A vertex property (std::uint8_t or int, nonzero = held) whose vertices must not move.
-    std::string fixed_property = "fixed";
-    /// A vertex property (int, 0 = none) naming the geometric feature a vertex lies on
-    /// (a curve or surface id); two vertices on different features are never merged.
-    std::string feature_property = "feature";
-};
-
-struct ExtractReport {
-    std::size_t removed_hexes = 0;     ///< the sheet's hexes
-    std::size_t merged_vertices = 0;   ///< vertices that disappeared into another
-    std::size_t rebuilt_hexes = 0;     ///< neighbours rebuilt on the merged vertices
-    std::vector<Cell> rebuilt;         ///< their new handles
-};
+/// Options: which vertex properties mark fixed vertices and features (vertex_merge.h).
+using ExtractOptions = MergeOptions;
+/// Removed hexes are the sheet's; rebuilt hexes are its neighbours, on the merged vertices.
+using ExtractReport = MergeReport;
 
 /// Extracts the sheet holding `edge`. Each group of vertices joined by sheet edges merges into
 /// one, placed at the group's mean, or at its fixed vertex, or — when the group has exactly one
