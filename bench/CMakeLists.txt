@@ -1,1 +1,24 @@
-# Benchmarks (Google Benchmark) — see docs/benchmarks.md
+# Benchmarks (Google Benchmark) — see docs/benchmarks.md for the figures and how to reproduce them.
+#   kernel_bench    build, adjacency passes and memory per hex of the hex kernel
+#   quality_bench   hex_metrics / hex_scaled_jacobian / summarize_quality over a perturbed grid
+#   vtk_peer_bench  the same work in VTK 9 plus both programs above, so one run times both sides;
+#                   built only when VTK 9 is installed (scripts/install-bench-deps.sh), so the
+#                   normal CI build does not need it.
+find_package(benchmark REQUIRED)
+
+add_executable(kernel_bench kernel_bench.cpp)
+target_link_libraries(kernel_bench PRIVATE hexsheet::hex benchmark::benchmark_main hexsheet_warnings)
+
+add_executable(quality_bench quality_bench.cpp)
+target_link_libraries(quality_bench PRIVATE hexsheet::hex benchmark::benchmark_main hexsheet_warnings)
+
+find_package(VTK 9 COMPONENTS CommonCore CommonDataModel FiltersVerdict QUIET)
+if(VTK_FOUND)
+  message(STATUS "hexsheet bench: VTK ${VTK_VERSION} found, building vtk_peer_bench")
+  add_executable(vtk_peer_bench vtk_peer_bench.cpp kernel_bench.cpp quality_bench.cpp)
+  target_link_libraries(vtk_peer_bench PRIVATE hexsheet::hex benchmark::benchmark_main hexsheet_warnings
+    VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
+  vtk_module_autoinit(TARGETS vtk_peer_bench MODULES VTK::CommonCore VTK::CommonDataModel VTK::FiltersVerdict)
+else()
+  message(STATUS "hexsheet bench: VTK 9 not found, vtk_peer_bench skipped (scripts/install-bench-deps.sh installs it)")
+endif()
