@@ -66,5 +66,9 @@ void register_convert(CLI::App& app);
 void register_grid(CLI::App& app);
 void register_sheets(CLI::App& app);
 void register_chords(CLI::App& app);
+void register_pillow(CLI::App& app);
+void register_extract_sheet(CLI::App& app);
+void register_collapse_chord(CLI::App& app);
+void register_doublets(CLI::App& app);
 
 }  // namespace hexsheet::cli

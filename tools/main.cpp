@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
     register_grid(app);
     register_sheets(app);
     register_chords(app);
+    register_pillow(app);
+    register_extract_sheet(app);
+    register_collapse_chord(app);
+    register_doublets(app);
     CLI::App* help = app.add_subcommand("help", "Show this help");
     help->callback([&app]() { std::cout << app.help(); });
     try {

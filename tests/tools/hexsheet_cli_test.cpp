@@ -80,7 +80,7 @@ double number(const std::string& s) {
 
 TEST(HexsheetCli, HelpAndBadUsage) {
     EXPECT_EQ(run("--help").status, 0);
-    for (const char* sub : {"info", "check", "quality", "convert", "grid", "sheets", "chords", "help"}) {
+    for (const char* sub : {"info", "check", "quality", "convert", "grid", "sheets", "chords", "pillow", "extract-sheet", "collapse-chord", "doublets", "help"}) {
         CommandResult r = run(std::string(sub) + " --help");
         EXPECT_EQ(r.status, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -218,6 +218,60 @@ TEST(HexsheetCli, SheetsAndChordsOfAGrid) {
     auto c = nlohmann::json::parse(chords.out);
     ASSERT_EQ(c["chords"].size(), 2u * 3u + 3u * 4u + 2u * 4u);
     for (const auto& x : c["chords"]) EXPECT_EQ(x["faces"].get<int>(), x["hexes"].get<int>() + 1);
+}
+
+TEST(HexsheetCli, PillowThenExtractTheNewSheet) {
+    auto dir = temp_dir();
+    std::string grid = (dir / "g.vtu").string();
+    ASSERT_EQ(run("grid --dims 2 2 2 -o " + grid).status, 0);
+    {
+        std::ofstream cells(dir / "cells.txt");
+        cells << "# every cell\n";
+        for (int c = 0; c < 8; ++c) cells << c << "\n";
+    }
+    std::string pillowed = (dir / "p.vtu").string();
+    CommandResult p = run("pillow " + grid + " --cells " + (dir / "cells.txt").string() + " -o " + pillowed + " --json");
+    ASSERT_EQ(p.status, 0) << p.out;
+    EXPECT_EQ(nlohmann::json::parse(p.out)["new_hexes"], 24);
+    EXPECT_EQ(nlohmann::json::parse(run("info " + pillowed + " --json").out)["cells"], 32);
+    EXPECT_EQ(run("check " + pillowed).status, 0);
+    auto sheets = nlohmann::json::parse(run("sheets " + pillowed + " --json").out)["sheets"];
+    ASSERT_EQ(sheets.size(), 7u);
+    int closed = -1;
+    for (const auto& s : sheets) if (s["closed"].get<bool>()) closed = s["id"].get<int>();
+    ASSERT_GE(closed, 0);
+    std::string back = (dir / "back.vtu").string();
+    CommandResult e = run("extract-sheet " + pillowed + " --sheet " + std::to_string(closed) + " -o " + back + " --json");
+    ASSERT_EQ(e.status, 0) << e.out;
+    EXPECT_EQ(nlohmann::json::parse(e.out)["removed_hexes"], 24);
+    auto info = nlohmann::json::parse(run("info " + back + " --json").out);
+    EXPECT_EQ(info["cells"], 8);
+    EXPECT_EQ(info["vertices"], 27);
+    // Bad input: a cell file with junk, a material that is not there.
+    std::ofstream(dir / "junk.txt") << "3\nfour\n";
+    EXPECT_EQ(run("pillow " + grid + " --cells " + (dir / "junk.txt").string() + " -o " + (dir / "x.vtu").string()).status, 2);
+    EXPECT_EQ(run("pillow " + grid + " --material 1 -o " + (dir / "x.vtu").string()).status, 2);
+    EXPECT_EQ(run("extract-sheet " + grid + " --sheet 99 -o " + (dir / "x.vtu").string()).status, 2);
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.vtu"));
+}
+
+TEST(HexsheetCli, CollapseChordAndDoublets) {
+    auto dir = temp_dir();
+    std::string grid = (dir / "g.vtk").string();
+    ASSERT_EQ(run("grid --dims 3 3 2 -o " + grid).status, 0);
+    auto chords = nlohmann::json::parse(run("chords " + grid + " --json").out)["chords"];
+    ASSERT_EQ(chords.size(), 9u + 6u + 6u);
+    std::string out = (dir / "c.vtk").string();
+    CommandResult c = run("collapse-chord " + grid + " --chord 0 -o " + out + " --json");
+    ASSERT_EQ(c.status, 0) << c.out;
+    auto j = nlohmann::json::parse(c.out);
+    EXPECT_EQ(j["removed_hexes"].get<int>(), chords[0]["hexes"].get<int>());
+    EXPECT_EQ(nlohmann::json::parse(run("info " + out + " --json").out)["cells"].get<int>(), 18 - chords[0]["hexes"].get<int>());
+    EXPECT_EQ(run("check " + out + " --no-geometry").status, 0);
+    auto d = nlohmann::json::parse(run("doublets " + grid + " --json").out);
+    EXPECT_EQ(d["count"], 0);
+    EXPECT_EQ(run("doublets " + grid + " --fix pillow").status, 2);  // --fix needs -o
+    EXPECT_EQ(run("collapse-chord " + grid + " --chord 0 --diagonal 3 -o " + out).status, 2);
 }
 
 TEST(HexsheetCli, ConvertBetweenEveryFormatPair) {
