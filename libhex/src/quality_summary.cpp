@@ -68,46 +68,63 @@ QualitySummary summarize_quality(const std::vector<HexMetrics>& metrics, double 
     QualitySummary s;
     s.cells = metrics.size();
     s.mean_volume = mean_volume;
-    for (const HexMetrics& m : metrics) s.inverted += m.jacobian <= 0 ? 1 : 0;
+    constexpr std::size_t count = hex_metric_names.size();
     constexpr double sentinel = 1e30;
-    for (std::size_t k = 0; k < hex_metric_names.size(); ++k) {
-        MetricSummary ms;
+    s.metrics.resize(count);
+    std::array<double, count> sums{};
+    for (std::size_t k = 0; k < count; ++k) {
+        MetricSummary& ms = s.metrics[k];
         ms.name = hex_metric_names[k];
         ms.acceptable = hex_acceptable_range(ms.name);
-        double sum = 0;
         ms.min = std::numeric_limits<double>::infinity();
         ms.max = -std::numeric_limits<double>::infinity();
-        for (const HexMetrics& m : metrics) {
-            double v = hex_metric_value(m, k);
+    }
+    // Two passes over the cells (statistics, then histograms), each visiting a cell's metrics
+    // together: the per-cell records are read in order, which matters at millions of cells.
+    for (const HexMetrics& m : metrics) {
+        s.inverted += m.jacobian <= 0 ? 1 : 0;
+        for (std::size_t k = 0; k < count; ++k) {
+            MetricSummary& ms = s.metrics[k];
+            const double v = hex_metric_value(m, k);
             if (std::isnan(v)) { ++ms.nans; continue; }
             if (ms.acceptable && v >= ms.acceptable->low && v <= ms.acceptable->high) ++ms.in_acceptable;
             if (std::abs(v) >= sentinel) { ++ms.sentinels; continue; }
             ++ms.finite;
-            sum += v;
+            sums[k] += v;
             ms.min = std::min(ms.min, v);
             ms.max = std::max(ms.max, v);
         }
-        if (ms.finite == 0) { ms.min = ms.max = ms.mean = std::numeric_limits<double>::quiet_NaN(); }
-        else {
-            ms.mean = sum / static_cast<double>(ms.finite);
-            if (bins > 0) {
-                ms.histogram.assign(bins, 0);
-                const double width = (ms.max - ms.min) / static_cast<double>(bins);
-                for (const HexMetrics& m : metrics) {
-                    double v = hex_metric_value(m, k);
-                    if (std::isnan(v) || std::abs(v) >= sentinel) continue;
-                    std::size_t b = width > 0 ? static_cast<std::size_t>((v - ms.min) / width) : 0;
-                    ms.histogram[std::min(b, bins - 1)]++;
-                }
-            }
+    }
+    std::array<double, count> widths{};
+    for (std::size_t k = 0; k < count; ++k) {
+        MetricSummary& ms = s.metrics[k];
+        if (ms.finite == 0) {
+            ms.min = ms.max = ms.mean = std::numeric_limits<double>::quiet_NaN();
+            continue;
         }
-        s.metrics.push_back(ms);
+        ms.mean = sums[k] / static_cast<double>(ms.finite);
+        if (bins > 0) ms.histogram.assign(bins, 0);
+        widths[k] = (ms.max - ms.min) / static_cast<double>(bins);
+    }
+    if (bins > 0) {
+        for (const HexMetrics& m : metrics)
+            for (std::size_t k = 0; k < count; ++k) {
+                MetricSummary& ms = s.metrics[k];
+                const double v = hex_metric_value(m, k);
+                if (ms.histogram.empty() || std::isnan(v) || std::abs(v) >= sentinel) continue;
+                std::size_t b = widths[k] > 0 ? static_cast<std::size_t>((v - ms.min) / widths[k]) : 0;
+                ms.histogram[std::min(b, bins - 1)]++;
+            }
     }
     return s;
 }
 
 QualitySummary summarize_quality(const HexMesh& mesh, std::size_t bins) {
-    return summarize_quality(cell_metrics(mesh), mean_cell_volume(mesh), bins);
+    // cell_metrics computes the mean volume; taking it from the metrics avoids a second pass.
+    std::vector<HexMetrics> metrics = cell_metrics(mesh);
+    double sum = 0;
+    for (const HexMetrics& m : metrics) sum += m.volume;
+    return summarize_quality(metrics, metrics.empty() ? 0.0 : sum / static_cast<double>(metrics.size()), bins);
 }
 
 }  // namespace hexsheet

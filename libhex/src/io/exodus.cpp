@@ -68,7 +68,7 @@ std::vector<Variable> make_variables(const std::vector<DataArray>& arrays, const
         for (int c = 0; c < a.components; ++c) {
             std::string name = a.name;
             if (a.components == 2 || a.components == 3) name.append({'_', "XYZ"[c]});
-            else if (a.components > 3) name += "_" + std::to_string(c);
+            else if (a.components > 3) name.append("_").append(std::to_string(c));  // (GCC 12 -Wrestrict false positive with operator+)
             vars.push_back({&a, c, name});
         }
     }
