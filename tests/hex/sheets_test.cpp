@@ -5,7 +5,9 @@
 
 #include "hexsheet/hex/chords.h"
 #include "hexsheet/hex/grid.h"
+#include "hexsheet/hex/check.h"
 #include "hexsheet/hex/sheets.h"
+#include "twisted_ring.h"
 
 namespace hexsheet {
 namespace {
@@ -99,6 +101,44 @@ TEST(Sheets, LShapedBlock) {
     mesh.collect_garbage();
     EXPECT_EQ(compute_sheets(mesh).sheets.size(), 5u);
     EXPECT_EQ(compute_chords(mesh).chords.size(), 7u);
+}
+
+TEST(Sheets, TwistedRingHasASelfIntersectingSheetAndAClosedChord) {
+    HexMesh mesh = test::make_twisted_ring(8);
+    CheckReport report = check(mesh);
+    EXPECT_TRUE(report.ok()) << (report.issues.empty() ? "" : report.issues[0].message);
+    SheetSet sheets = compute_sheets(mesh);
+    // Each hex is its own layer across the ring (8 sheets of its 4 edges along the ring), and all
+    // cross-section edges form one sheet that runs through every hex twice.
+    ASSERT_EQ(sheets.sheets.size(), 9u);
+    std::size_t self = 0;
+    for (const Sheet& s : sheets.sheets) {
+        EXPECT_TRUE(s.boundary);
+        EXPECT_EQ(s.hexes.size(), s.self_intersecting ? 8u : 1u);
+        if (!s.self_intersecting) {
+            EXPECT_EQ(s.edges.size(), 4u);
+        } else {
+            ++self;
+            EXPECT_EQ(s.edges.size(), 8u * 4u);  // every cross-section edge
+            EXPECT_TRUE(sheet_of_edge(mesh, s.edges[3]).self_intersecting);
+        }
+    }
+    EXPECT_EQ(self, 1u);
+    ChordSet chords = compute_chords(mesh);
+    // One closed column round the ring, and two one-hex chords across the tube per hex.
+    ASSERT_EQ(chords.chords.size(), 1u + 2u * 8u);
+    std::size_t closed = 0;
+    for (const Chord& c : chords.chords) {
+        EXPECT_FALSE(c.self_intersecting);
+        if (c.closed()) {
+            ++closed;
+            EXPECT_EQ(c.hexes.size(), 8u);
+            EXPECT_EQ(c.faces.size(), 8u);
+        } else {
+            EXPECT_EQ(c.hexes.size(), 1u);
+        }
+    }
+    EXPECT_EQ(closed, 1u);
 }
 
 TEST(Sheets, RejectsDeadHandles) {

@@ -8,7 +8,9 @@
 #include "hexsheet/hex/sheets.h"
 #include "hexsheet/sheet/collapse_chord.h"
 #include "hexsheet/sheet/doublets.h"
+#include "hexsheet/sheet/extract_sheet.h"
 #include "sheet/sheet_test_support.h"
+#include "twisted_ring.h"
 
 namespace hexsheet {
 namespace {
@@ -69,6 +71,29 @@ TEST(CollapseChord, LongColumnAndRefusals) {
     CollapseOptions bad;
     bad.diagonal = 2;
     EXPECT_THROW(collapse_chord(fixed_mesh, bottom(fixed_mesh, Cell(4)), bad), std::invalid_argument);
+}
+
+TEST(CollapseChord, RefusesTheTwistedRing) {
+    HexMesh mesh = test::make_twisted_ring(8);
+    ChordSet chords = compute_chords(mesh);
+    Face start;
+    for (const Chord& c : chords.chords) if (c.closed()) start = c.faces.front();
+    ASSERT_TRUE(start.is_valid());
+    auto r = collapse_chord(mesh, start);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("twist"), std::string::npos) << r.error().message;
+    // Its self-intersecting sheet cannot be extracted either.
+    SheetSet sheets = compute_sheets(mesh);
+    std::size_t refused = 0;
+    for (const Sheet& s : sheets.sheets) {
+        if (!s.self_intersecting) continue;
+        auto x = extract_sheet(mesh, s.edges.front());
+        ASSERT_FALSE(x.ok());
+        EXPECT_NE(x.error().message.find("intersects itself"), std::string::npos);
+        ++refused;
+    }
+    EXPECT_EQ(refused, 1u);
+    EXPECT_EQ(mesh.cell_count(), 8u);
 }
 
 /// A 2x1x1 grid whose first hex has its front-left vertical edge pushed in, so that its left
