@@ -1,5 +1,6 @@
 # Benchmarks (Google Benchmark) — see docs/benchmarks.md for the figures and how to reproduce them.
 #   kernel_bench    build, adjacency passes and memory per hex of the hex kernel
+#   sheet_bench     all sheets / chords, one sheet from one edge, extract sheet, pillow
 #   quality_bench   hex_metrics / hex_scaled_jacobian / summarize_quality over a perturbed grid
 #   vtk_peer_bench  the same work in VTK 9 plus both programs above, so one run times both sides;
 #                   built only when VTK 9 is installed (scripts/install-bench-deps.sh), so the
@@ -11,6 +12,9 @@ target_link_libraries(kernel_bench PRIVATE hexsheet::hex benchmark::benchmark_ma
 
 add_executable(quality_bench quality_bench.cpp)
 target_link_libraries(quality_bench PRIVATE hexsheet::hex benchmark::benchmark_main hexsheet_warnings)
+
+add_executable(sheet_bench sheet_bench.cpp)
+target_link_libraries(sheet_bench PRIVATE hexsheet::sheet benchmark::benchmark_main hexsheet_warnings)
 
 find_package(VTK 9 COMPONENTS CommonCore CommonDataModel FiltersVerdict QUIET)
 if(VTK_FOUND)
