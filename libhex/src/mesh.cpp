@@ -322,7 +322,20 @@ Cell HexMesh::add_cell(const std::array<Vertex, 8>& vertices) {
     std::array<std::array<Vertex, 4>, 6> cycles;
     for (int k = 0; k < 6; ++k) {
         for (int i = 0; i < 4; ++i) cycles[k][i] = vertices[hex_tables::face_vertices[k][i]];
-        Face f = find_face(cycles[k]);
+        // The cycle is in order, so an existing face holds the edge of its first two vertices:
+        // only that edge's faces need looking at (find_face tries every pairing).
+        Face f;
+        if (Edge e = find_edge(cycles[k][0], cycles[k][1]); e.is_valid()) {
+            for (Face g : edge_faces(e)) {
+                const auto& he = face_halfedges_[g];
+                int matches = 0;
+                for (int i = 0; i < 4; ++i) {
+                    Vertex w = from_vertex(he[i]);
+                    matches += (w == cycles[k][0] || w == cycles[k][1] || w == cycles[k][2] || w == cycles[k][3]) ? 1 : 0;
+                }
+                if (matches == 4) { f = g; break; }
+            }
+        }
         existing[k] = f;
         if (!f.is_valid()) continue;
         auto stored = face_vertices(f);
