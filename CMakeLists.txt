@@ -38,7 +38,9 @@ target_compile_options(hexsheet_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(libhex)
 add_subdirectory(libsheet)
-add_subdirectory(tools)
+if(NOT HEXSHEET_BUILD_FUZZ)
+  add_subdirectory(tools)
+endif()
 
 if(HEXSHEET_BUILD_TESTS)
   enable_testing()

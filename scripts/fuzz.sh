@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang and runs each reader's fuzzer.
 #   scripts/fuzz.sh [SECONDS]     run each for SECONDS (default 180) from its corpus in build-fuzz/corpus/
-#   scripts/fuzz.sh --smoke       a short deterministic run of each (fixed seed and run count), as CI does
+#   scripts/fuzz.sh --smoke       a short deterministic run of each (fixed seed, 300,000 runs), as CI does
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:-180}
@@ -12,7 +12,7 @@ for reader in vtk_legacy vtu gmsh medit ovm; do
   mkdir -p "$corpus"
   echo "=== fuzzing $reader ==="
   if [ "$mode" = "--smoke" ]; then
-    build-fuzz/fuzz/${reader}_fuzz -seed=1 -runs=20000 -max_len=4096 "$corpus"
+    build-fuzz/fuzz/${reader}_fuzz -seed=1 -runs=300000 -max_len=4096 "$corpus"
   else
     build-fuzz/fuzz/${reader}_fuzz -max_total_time="$mode" -max_len=65536 "$corpus"
   fi
