@@ -68,6 +68,9 @@ void BM_ExtractSheet(benchmark::State& state) {
     for (auto _ : state) {
         state.PauseTiming();
         HexMesh mesh = grid(nz);
+        // A copy has no spare capacity: without reserve() the first added hex would reallocate
+        // every array (a cost of the mesh size, not of the edit). See docs/benchmarks.md.
+        if (state.range(2)) mesh.reserve(mesh.vertex_slots() + 100'000, mesh.cell_slots() + 100'000);
         Edge e = middle_z_edge(mesh, nz);
         state.ResumeTiming();
         auto r = extract_sheet(mesh, e);
@@ -83,7 +86,7 @@ void BM_ExtractSheet(benchmark::State& state) {
     state.counters["mesh_hexes"] = static_cast<double>(grid(nz).cell_count());
     state.counters["removed_hexes"] = static_cast<double>(removed);
 }
-BENCHMARK(BM_ExtractSheet)->Args({12, 0})->Args({100, 0})->Args({100, 1})->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ExtractSheet)->Args({12, 0, 1})->Args({100, 0, 1})->Args({100, 1, 1})->Args({100, 0, 0})->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_Pillow(benchmark::State& state) {
     const int nz = static_cast<int>(state.range(0));
@@ -95,6 +98,7 @@ void BM_Pillow(benchmark::State& state) {
         for (Cell c : mesh.cells())
             if (c.idx() < 100 * 100 * (nz / 2)) set.push_back(c);  // the lower half
         set_size = set.size();
+        if (state.range(1)) mesh.reserve(mesh.vertex_slots() + 600'000, mesh.cell_slots() + 600'000);
         state.ResumeTiming();
         auto r = pillow(mesh, set);
         state.PauseTiming();
@@ -108,6 +112,6 @@ void BM_Pillow(benchmark::State& state) {
     state.counters["set_hexes"] = static_cast<double>(set_size);
     state.counters["new_hexes"] = static_cast<double>(created);
 }
-BENCHMARK(BM_Pillow)->Arg(12)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Pillow)->Args({12, 1})->Args({100, 1})->Args({100, 0})->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace

@@ -52,6 +52,7 @@ std::vector<Cell> read_cell_list(const std::string& path, const HexMesh& mesh) {
                                               std::to_string(mesh.cell_count()) + " cells)"};
         cells.push_back(Cell(static_cast<std::int32_t>(value)));
     }
+    if (cells.empty()) throw Failure{exit_bad_input, path + ": lists no cells"};
     return cells;
 }
 

@@ -1,4 +1,5 @@
 // hexsheet grid --dims NX NY NZ [--box X0 Y0 Z0 X1 Y1 Z1] -o OUT: a structured grid.
+#include <cstdio>
 #include <iostream>
 
 #include "cli_common.h"
@@ -18,8 +19,12 @@ void register_grid(CLI::App& app) {
     command->callback([options]() {
         const auto& b = options->box;
         if (!(b[3] > b[0] && b[4] > b[1] && b[5] > b[2])) throw Failure{exit_bad_input, "--box: need X1 > X0, Y1 > Y0 and Z1 > Z0"};
-        const long long cells = 1LL * options->dims[0] * options->dims[1] * options->dims[2];
-        if (cells > 200'000'000LL) throw Failure{exit_bad_input, "--dims: " + std::to_string(cells) + " cells is more than hexsheet's 32-bit handles allow"};
+        const double cells = static_cast<double>(options->dims[0]) * options->dims[1] * options->dims[2];
+        if (cells > 150e6) {
+            char count[32];
+            std::snprintf(count, sizeof count, "%.3g", cells);
+            throw Failure{exit_bad_input, std::string("--dims: ") + count + " cells is more than hexsheet's 32-bit handles allow (150 million)"};
+        }
         Stopwatch clock;
         HexMesh mesh = make_grid(options->dims[0], options->dims[1], options->dims[2], {b[0], b[1], b[2]}, {b[3], b[4], b[5]});
         progress("built " + std::to_string(mesh.cell_count()) + " hexes in " + std::to_string(clock.seconds()) + " s");

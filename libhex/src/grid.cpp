@@ -10,10 +10,13 @@ HexMesh make_grid(int nx, int ny, int nz, const Vec3& lo, const Vec3& hi) {
         throw std::invalid_argument("make_grid: dimensions must be >= 1, got " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz));
     if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z))
         throw std::invalid_argument("make_grid: the box must have hi > lo in every direction");
-    const long long vertex_total = static_cast<long long>(nx + 1) * (ny + 1) * (nz + 1);
-    const long long cell_total = static_cast<long long>(nx) * ny * nz;
-    if (vertex_total >= (1LL << 31) || cell_total * 8 >= (1LL << 31))
-        throw std::invalid_argument("make_grid: " + std::to_string(cell_total) + " cells exceed 32-bit handles");
+    // In double, so no product can overflow; the limit is the kernel's (faces: 4 slots each).
+    const double cell_total = static_cast<double>(nx) * ny * nz;
+    const double vertex_total = (nx + 1.0) * (ny + 1.0) * (nz + 1.0);
+    if (4.0 * (3.0 * cell_total + 2.0 * (static_cast<double>(nx) * ny + static_cast<double>(ny) * nz + static_cast<double>(nx) * nz)) >= 2147483647.0 ||
+        vertex_total >= 2147483647.0)
+        throw std::invalid_argument("make_grid: " + std::to_string(nx) + " x " + std::to_string(ny) + " x " + std::to_string(nz) +
+                                    " cells exceed the kernel's 32-bit handles");
     HexMesh mesh;
     mesh.reserve(static_cast<std::size_t>(vertex_total), static_cast<std::size_t>(cell_total));
     for (int k = 0; k <= nz; ++k)

@@ -254,6 +254,7 @@ std::vector<Cell> HexMesh::edge_cells(Edge e) const {
     HalfFace h = is_boundary(start) ? boundary_halfface(start) : half_face(start, 0);
     const Vertex a = edge_vertices_[e][0], b = edge_vertices_[e][1];
     Face first_face = start;
+    const std::size_t valence = edge_faces(e).size();
     while (true) {
         Cell c = halfface_cell(h);
         if (!c.is_valid()) break;
@@ -268,7 +269,7 @@ std::vector<Cell> HexMesh::edge_cells(Edge e) const {
         HalfFace out_of_c = cell_halffaces_[c][f0 == current ? hex_tables::edge_faces[le][1] : hex_tables::edge_faces[le][0]];
         if (next == first_face) break;
         h = opposite(out_of_c);
-        if (out.size() > edge_faces(e).size() + 1) break;  // guard against corrupt adjacency
+        if (out.size() > valence + 1) break;  // guard against corrupt adjacency
     }
     return out;
 }
@@ -283,6 +284,8 @@ Vertex HexMesh::add_vertex(const Vec3& p) {
 }
 
 Edge HexMesh::add_edge(Vertex a, Vertex b) {
+    // Incidence slots are 2 * edge + end in 32 bits.
+    if (edge_props_.size() >= static_cast<std::size_t>(INT32_MAX / 2)) misuse("too many edges for 32-bit handles");
     Edge e(static_cast<std::int32_t>(edge_props_.size()));
     edge_props_.resize(edge_props_.size() + 1);
     edge_vertices_[e] = {a, b};
@@ -294,6 +297,8 @@ Edge HexMesh::add_edge(Vertex a, Vertex b) {
 }
 
 Face HexMesh::add_face(const std::array<Vertex, 4>& cycle) {
+    // Incidence slots are 4 * face + position in 32 bits.
+    if (face_props_.size() >= static_cast<std::size_t>(INT32_MAX / 4)) misuse("too many faces for 32-bit handles");
     Face f(static_cast<std::int32_t>(face_props_.size()));
     face_props_.resize(face_props_.size() + 1);
     for (int i = 0; i < 4; ++i) {
@@ -322,10 +327,12 @@ Cell HexMesh::add_cell(const std::array<Vertex, 8>& vertices) {
     std::array<std::array<Vertex, 4>, 6> cycles;
     for (int k = 0; k < 6; ++k) {
         for (int i = 0; i < 4; ++i) cycles[k][i] = vertices[hex_tables::face_vertices[k][i]];
-        // The cycle is in order, so an existing face holds the edge of its first two vertices:
-        // only that edge's faces need looking at (find_face tries every pairing).
+        // A face on these four vertices holds the edge c0-c1 or c0-c3 (c0 has two neighbours in
+        // the quad), so those two edges' faces are all that need looking at.
         Face f;
-        if (Edge e = find_edge(cycles[k][0], cycles[k][1]); e.is_valid()) {
+        for (Vertex other : {cycles[k][1], cycles[k][3]}) {
+            Edge e = find_edge(cycles[k][0], other);
+            if (!e.is_valid()) continue;
             for (Face g : edge_faces(e)) {
                 const auto& he = face_halfedges_[g];
                 int matches = 0;
@@ -335,13 +342,19 @@ Cell HexMesh::add_cell(const std::array<Vertex, 8>& vertices) {
                 }
                 if (matches == 4) { f = g; break; }
             }
+            if (f.is_valid()) break;
         }
         existing[k] = f;
         if (!f.is_valid()) continue;
         auto stored = face_vertices(f);
         int p = 0;
         while (stored[p] != cycles[k][0]) ++p;
-        int side = stored[(p + 1) % 4] == cycles[k][1] ? 0 : 1;
+        const bool same = stored[(p + 1) % 4] == cycles[k][1] && stored[(p + 2) % 4] == cycles[k][2];
+        const bool reversed = stored[(p + 3) % 4] == cycles[k][1] && stored[(p + 2) % 4] == cycles[k][2];
+        if (!same && !reversed)
+            misuse("add_cell: local face " + std::to_string(k) + " has the vertices of face " + std::to_string(f.idx()) +
+                   " in another cyclic order (the cells would cross)");
+        int side = same ? 0 : 1;
         sides[k] = side;
         const auto& fc = face_cells_[f];
         if (fc[0].is_valid() && fc[1].is_valid())

@@ -87,8 +87,8 @@ QualitySummary summarize_quality(const std::vector<HexMetrics>& metrics, double 
             MetricSummary& ms = s.metrics[k];
             const double v = hex_metric_value(m, k);
             if (std::isnan(v)) { ++ms.nans; continue; }
+            if (std::abs(v) >= sentinel) { ++ms.sentinels; continue; }  // Verdict's "undefined", never acceptable
             if (ms.acceptable && v >= ms.acceptable->low && v <= ms.acceptable->high) ++ms.in_acceptable;
-            if (std::abs(v) >= sentinel) { ++ms.sentinels; continue; }
             ++ms.finite;
             sums[k] += v;
             ms.min = std::min(ms.min, v);

@@ -90,6 +90,7 @@ DoubletFixReport fix_doublets(HexMesh& mesh, DoubletFix method, const DoubletOpt
     const std::size_t limit = 4 * doublets.size() + 4;
     while (!doublets.empty() && report.operations < limit) {
         bool progress = false;
+        report.refused.clear();  // only the last pass's refusals are still true
         for (const Doublet& d : doublets) {
             if (!mesh.is_live(d.edge) || !mesh.is_live(d.hexes[0])) continue;
             Status done = Ok{};

@@ -11,12 +11,15 @@ ManifoldRepairReport repair_manifold(const HexMesh& mesh, std::vector<std::uint8
                                      const ManifoldRepairOptions& options) {
     if (in_set.size() != mesh.cell_slots()) throw std::invalid_argument("repair_manifold: in_set needs one flag per cell slot");
     ManifoldRepairReport report;
+    auto members = [&]() {
+        std::vector<Cell> set;
+        for (Cell c : mesh.cells()) if (in_set[static_cast<std::size_t>(c.idx())]) set.push_back(c);
+        return set;
+    };
     std::vector<std::uint8_t> moved(mesh.cell_slots(), 0);
     bool grow_only = false;
     for (report.rounds = 0; report.rounds < options.max_rounds; ++report.rounds) {
-        std::vector<Cell> set;
-        for (Cell c : mesh.cells()) if (in_set[static_cast<std::size_t>(c.idx())]) set.push_back(c);
-        HexSetBoundary boundary = hex_set_boundary(mesh, set);
+        HexSetBoundary boundary = hex_set_boundary(mesh, members());
         report.remaining_edges = boundary.non_manifold_edges.size();
         report.remaining_vertices = boundary.non_manifold_vertices.size();
         if (boundary.manifold()) break;
@@ -55,6 +58,10 @@ ManifoldRepairReport repair_manifold(const HexMesh& mesh, std::vector<std::uint8
             grow_only = true;
         }
     }
+    // Measure what the last round left (the loop may have stopped right after moving hexes).
+    HexSetBoundary final_boundary = hex_set_boundary(mesh, members());
+    report.remaining_edges = final_boundary.non_manifold_edges.size();
+    report.remaining_vertices = final_boundary.non_manifold_vertices.size();
     return report;
 }
 

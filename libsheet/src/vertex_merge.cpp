@@ -1,6 +1,7 @@
 #include "hexsheet/sheet/vertex_merge.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -41,9 +42,11 @@ private:
     std::unordered_map<std::int32_t, std::int32_t> parent_;
 };
 
+/// A vertex flag or id stored as uint8, int or (as files often carry it) double.
 int vertex_flag(const HexMesh& mesh, const std::string& name, Vertex v) {
     if (auto p = mesh.find_property<Vertex, std::uint8_t>(name)) return (*p)[v];
     if (auto p = mesh.find_property<Vertex, int>(name)) return (*p)[v];
+    if (auto p = mesh.find_property<Vertex, double>(name)) return static_cast<int>(std::lround((*p)[v]));
     return 0;
 }
 
@@ -53,11 +56,14 @@ std::array<std::int32_t, 4> face_key(std::array<Vertex, 4> q) {
     return k;
 }
 
-/// +1 or -1: whether cycle b runs the same way as cycle a (same vertex set).
+/// +1 if cycle b is cycle a (up to rotation), -1 if it is a reversed, 0 if the same four
+/// vertices are in another cyclic order (a crossed quad).
 int relative_orientation(const std::array<Vertex, 4>& a, const std::array<Vertex, 4>& b) {
     int p = 0;
     while (b[p] != a[0]) ++p;
-    return b[(p + 1) % 4] == a[1] ? 1 : -1;
+    if (b[(p + 1) % 4] == a[1] && b[(p + 2) % 4] == a[2]) return 1;
+    if (b[(p + 3) % 4] == a[1] && b[(p + 2) % 4] == a[2]) return -1;
+    return 0;
 }
 
 }  // namespace
@@ -140,6 +146,9 @@ Result<MergePlan> plan_vertex_merge(const HexMesh& mesh, std::span<const std::pa
                                                       std::to_string(plan.affected[uses[0].first].idx()) + ", " +
                                                       std::to_string(plan.affected[uses[1].first].idx()) + ", " +
                                                       std::to_string(plan.affected[uses[2].first].idx()) + ")");
+        if (uses.size() == 2 && relative_orientation(uses[0].second, uses[1].second) == 0)
+            return make_error(ErrorCode::invalid, "hexes " + std::to_string(plan.affected[uses[0].first].idx()) + " and " +
+                                                      std::to_string(plan.affected[uses[1].first].idx()) + " would share four vertices in a crossed order");
         if (uses.size() == 2 && relative_orientation(uses[0].second, uses[1].second) > 0)
             return make_error(ErrorCode::invalid, "hexes " + std::to_string(plan.affected[uses[0].first].idx()) + " and " +
                                                       std::to_string(plan.affected[uses[1].first].idx()) + " would lie on the same side of a face");

@@ -1,6 +1,10 @@
 #include "hexsheet/hex/io/mesh_conversion.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <stdexcept>
+
+#include "hexsheet/hex/io/formats.h"
 
 namespace hexsheet {
 
@@ -10,7 +14,8 @@ template <typename H>
 void import_array(HexMesh& mesh, const DataArray& a, std::vector<std::string>& notes, const char* kind) {
     auto& props = mesh.properties<H>();
     if (props.contains(a.name)) { notes.push_back(std::string(kind) + " data '" + a.name + "' clashes with a built-in name; skipped"); return; }
-    if (a.components == 1 && a.integer) {
+    const bool fits_int = std::all_of(a.values.begin(), a.values.end(), [](double x) { return x >= INT32_MIN && x <= INT32_MAX; });
+    if (a.components == 1 && a.integer && fits_int) {
         auto p = props.template add<int>(a.name, 0);
         for (std::size_t i = 0; i < a.values.size(); ++i) p.raw()[i] = static_cast<int>(a.values[i]);
     } else if (a.components == 1) {
@@ -49,6 +54,7 @@ void export_arrays(const HexMesh& mesh, const Range& live, std::vector<DataArray
 }  // namespace
 
 Result<ImportedMesh> to_mesh(const VolumeData& data) {
+    if (Status valid = validate_volume(data); !valid) return valid.error();
     ImportedMesh out;
     HexMesh& mesh = out.mesh;
     mesh.reserve(data.points.size(), data.hexes.size());
