@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hex/verdict_rows.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -19,85 +21,12 @@
 namespace hexsheet {
 namespace {
 
-struct VerdictRow {
-    std::string id;
-    std::string family;
-    QuadPoints points;
-    double average = 0.0;
-    std::map<std::string, double> expected;  // metric column -> value
-};
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-    std::vector<std::string> fields;
-    std::stringstream stream(line);
-    std::string field;
-    while (std::getline(stream, field, ',')) {
-        fields.push_back(field);
-    }
-    return fields;
-}
-
-double parse_number(const std::string& text) {
-    // strtod accepts "nan", "1e+30" and the %.17g output the file was written with.
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    EXPECT_EQ(*end, '\0') << "not a number: '" << text << "'";
-    return value;
-}
-
-std::vector<VerdictRow> read_quad_csv() {
-    const std::string path = HEXSHEET_TEST_DATA_DIR "/verdict/quad_public.csv";
-    std::ifstream in(path);
-    if (!in) {
-        ADD_FAILURE() << "cannot open " << path;
-        return {};
-    }
-    std::string line;
-    std::getline(in, line);
-    const std::vector<std::string> header = split_csv_line(line);
-    // id, family, 12 coordinates, avg_size_param, then the metrics.
-    EXPECT_EQ(header.at(14), "avg_size_param");
-    std::vector<VerdictRow> rows;
-    while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        const std::vector<std::string> fields = split_csv_line(line);
-        EXPECT_EQ(fields.size(), header.size()) << line;
-        if (fields.size() != header.size()) continue;
-        VerdictRow row;
-        row.id = fields[0];
-        row.family = fields[1];
-        for (int i = 0; i < 4; ++i) {
-            row.points[i] = Vec3{parse_number(fields[2 + 3 * i]), parse_number(fields[3 + 3 * i]),
-                                 parse_number(fields[4 + 3 * i])};
-        }
-        row.average = parse_number(fields[14]);
-        for (std::size_t c = 15; c < header.size(); ++c) {
-            row.expected[header[c]] = parse_number(fields[c]);
-        }
-        rows.push_back(std::move(row));
-    }
-    return rows;
-}
-
-/// 1e-9 relative, or 1e-12 absolute for values near zero; NaN matches only NaN.
-bool matches(double expected, double got) {
-    if (std::isnan(expected) || std::isnan(got)) {
-        return std::isnan(expected) && std::isnan(got);
-    }
-    const double difference = std::fabs(expected - got);
-    return difference <= 1e-9 * std::fabs(expected) || difference <= 1e-12;
-}
-
-std::string describe(const VerdictRow& row, const std::string& metric, double expected, double got) {
-    std::ostringstream out;
-    out.precision(17);
-    out << "row " << row.id << " (" << row.family << ") metric " << metric << ": expected "
-        << expected << ", got " << got;
-    return out.str();
-}
+using VerdictRow = test::VerdictRow<4>;
+using test::describe;
+using test::matches;
 
 const std::vector<VerdictRow>& quad_rows() {
-    static const std::vector<VerdictRow> rows = read_quad_csv();
+    static const std::vector<VerdictRow> rows = test::read_verdict_rows<4>("quad_public.csv");
     return rows;
 }
 
