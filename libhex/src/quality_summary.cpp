@@ -59,6 +59,15 @@ std::vector<HexMetrics> cell_metrics(std::span<const Vec3> points, std::span<con
     return out;
 }
 
+namespace {
+/// Inside the range, allowing round-off at its ends: a perfect cube's scaled Jacobian is
+/// 1 + 1 ulp and its condition 1 - 1 ulp in Verdict's arithmetic, and both are acceptable.
+bool in_range(double v, const AcceptableRange& r) {
+    auto slack = [](double bound) { return std::isfinite(bound) ? 1e-12 * std::max(1.0, std::abs(bound)) : 0.0; };
+    return v >= r.low - slack(r.low) && v <= r.high + slack(r.high);
+}
+}  // namespace
+
 const MetricSummary* QualitySummary::find(std::string_view name) const {
     for (const auto& m : metrics) if (m.name == name) return &m;
     return nullptr;
@@ -88,7 +97,7 @@ QualitySummary summarize_quality(const std::vector<HexMetrics>& metrics, double 
             const double v = hex_metric_value(m, k);
             if (std::isnan(v)) { ++ms.nans; continue; }
             if (std::abs(v) >= sentinel) { ++ms.sentinels; continue; }  // Verdict's "undefined", never acceptable
-            if (ms.acceptable && v >= ms.acceptable->low && v <= ms.acceptable->high) ++ms.in_acceptable;
+            if (ms.acceptable && in_range(v, *ms.acceptable)) ++ms.in_acceptable;
             ++ms.finite;
             sums[k] += v;
             ms.min = std::min(ms.min, v);
@@ -104,7 +113,9 @@ QualitySummary summarize_quality(const std::vector<HexMetrics>& metrics, double 
         }
         ms.mean = sums[k] / static_cast<double>(ms.finite);
         if (bins > 0) ms.histogram.assign(bins, 0);
-        widths[k] = (ms.max - ms.min) / static_cast<double>(bins);
+        // Values that differ by round-off only (a perfect grid's 1 and 1 + 1 ulp) share one bin.
+        const double scale = std::max({std::abs(ms.min), std::abs(ms.max), 1e-300});
+        widths[k] = ms.max - ms.min > 1e-12 * scale ? (ms.max - ms.min) / static_cast<double>(bins) : 0.0;
     }
     if (bins > 0) {
         for (const HexMetrics& m : metrics)

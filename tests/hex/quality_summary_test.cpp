@@ -41,7 +41,7 @@ TEST(QualitySummary, CubeAndMirroredCube) {
 }
 
 TEST(QualitySummary, GridOfBoxesIsPerfectAndSizeMetricsUseTheMeanVolume) {
-    HexMesh mesh = make_grid(3, 2, 2, {0, 0, 0}, {3, 4, 1});  // 12 boxes of 1 x 2 x 0.5
+    HexMesh mesh = make_grid(3, 2, 2, {0.1, -0.3, 0.7}, {3.1, 3.7, 1.7});  // 12 boxes of 1 x 2 x 0.5, off the origin
     EXPECT_NEAR(mean_cell_volume(mesh), 1.0, 1e-12);
     QualitySummary s = summarize_quality(mesh);
     EXPECT_EQ(s.inverted, 0u);
@@ -52,6 +52,19 @@ TEST(QualitySummary, GridOfBoxesIsPerfectAndSizeMetricsUseTheMeanVolume) {
     std::size_t total = 0;
     for (auto n : s.find("scaled_jacobian")->histogram) total += n;
     EXPECT_EQ(total, 12u);
+}
+
+TEST(QualitySummary, RoundOffAtTheEndsOfARangeIsStillAcceptable) {
+    // The README's example grid: Verdict's arithmetic gives 1 + 1 ulp (scaled Jacobian) and
+    // 1 - 1 ulp (condition) for many of these perfect cubes; all must count as acceptable.
+    HexMesh mesh = make_grid(20, 20, 20, {-1, -1, -1}, {1, 1, 1});
+    QualitySummary s = summarize_quality(mesh);
+    const MetricSummary* sj = s.find("scaled_jacobian");
+    EXPECT_GT(sj->max, 1.0);  // the round-off this test is about is really there
+    EXPECT_EQ(sj->in_acceptable, 8000u);
+    EXPECT_LT(s.find("condition")->min, 1.0);
+    EXPECT_EQ(s.find("condition")->in_acceptable, 8000u);
+    EXPECT_EQ(sj->histogram.front(), 8000u);  // a round-off spread is one bin
 }
 
 }  // namespace

@@ -624,7 +624,9 @@ private:
             vtk::check_offsets(xml_.line_at(offsets->offset), raw.offsets, raw.connectivity.size());
             raw.types.reserve(n_cells);
             for_each_value(*types, n_cells, true, [&](std::size_t i, double, std::int64_t type, auto&& where) {
-                vtk::check_cell_type(where(), first_cell + i, type);
+                // The location is worked out only for a bad cell: line_at counts lines from the
+                // start of the file, which for every cell made reading quadratic.
+                if (type != vtk::vtk_hexahedron && type != vtk::vtk_voxel) vtk::check_cell_type(where(), first_cell + i, type);
                 raw.types.push_back(type);
             });
             vtk::append_hexes(xml_.line_at(connectivity->offset), raw, first_point, n_points, out_);

@@ -43,8 +43,9 @@ struct MetricSummary {
     std::size_t sentinels = 0;          ///< values equal to ±1e30
     std::size_t nans = 0;
     std::optional<AcceptableRange> acceptable;
-    std::size_t in_acceptable = 0;      ///< values inside the acceptable range (if there is one)
-    /// `bins` equal bins over [min, max] of the finite values; empty if there are none.
+    std::size_t in_acceptable = 0;      ///< values inside the acceptable range (if there is one), ends within 1e-12 relative
+    /// `bins` equal bins over [min, max] of the finite values (all in the first bin when min and
+    /// max differ by round-off only); empty if there are none.
     std::vector<std::size_t> histogram;
 };
 
