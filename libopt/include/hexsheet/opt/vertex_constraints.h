@@ -1,0 +1,95 @@
+// Which vertices an optimiser or smoother may move, and where: free in space, held fixed, sliding
+// on a triangle surface, or sliding along a feature curve of the boundary.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <span>
+#include <vector>
+
+#include "hexsheet/hex/mesh.h"
+#include "hexsheet/hex/result.h"
+#include "hexsheet/opt/triangle_surface.h"
+
+namespace hexsheet {
+
+enum class VertexRole : std::uint8_t {
+    free,     ///< moves in space (interior vertices)
+    fixed,    ///< never moves
+    surface,  ///< moves on the surface (closest-point projection after each move)
+    curve,    ///< moves along its feature curve (a polyline of boundary edges)
+};
+
+/// How boundary vertices are treated.
+enum class BoundaryMode {
+    fixed,    ///< every boundary vertex is held (Mesquite's usual setting)
+    surface,  ///< boundary vertices slide on a surface: the given one, or the mesh's own boundary
+    free,     ///< boundary vertices move like interior ones (only sensible with targets or tests)
+};
+
+struct ConstraintOptions {
+    BoundaryMode boundary = BoundaryMode::fixed;
+    /// With BoundaryMode::surface: the surface to slide on; nullptr means the mesh's own boundary
+    /// quads as they are now (TriangleSurface::from_boundary). Must outlive the constraints.
+    const TriangleSurface* surface = nullptr;
+    /// With BoundaryMode::surface: boundary edges whose two boundary faces meet at a dihedral
+    /// angle sharper than this (degrees away from flat) are feature edges. A vertex on exactly
+    /// two feature edges slides along them; on one or more than two it is a fixed corner.
+    /// 0 disables features (every boundary vertex slides on the surface).
+    double feature_angle_degrees = 35.0;
+    /// Vertices to hold, in addition to the boundary rule. Out-of-range or deleted handles are an
+    /// error.
+    std::vector<Vertex> fixed;
+    /// Also hold vertices whose vertex property of this name is nonzero (uint8, int or double), as
+    /// Mesquite's VTK reader does with the point data `fixed`. Empty disables.
+    std::string fixed_property = "fixed";
+};
+
+/// Roles for every vertex slot of a mesh, plus what surface and curve vertices project onto.
+class VertexConstraints {
+public:
+    VertexRole role(Vertex v) const { return roles_[static_cast<std::size_t>(v.idx())]; }
+    std::span<const VertexRole> roles() const { return roles_; }
+    /// Counts by role (live vertices only).
+    std::size_t count(VertexRole r) const;
+
+    /// The position nearest to p that vertex v may take: p itself when free, its place when
+    /// make_constraints ran when fixed (fixed vertices never move, so that is its current place;
+    /// also for a vertex made fixed later by set_role), the closest surface point, or the closest
+    /// point of its curve. `tangent_normal` receives the unit surface normal (surface; zero on a
+    /// degenerate triangle), the unit curve tangent (curve, either sign) or zero (free, fixed).
+    /// Throws std::invalid_argument for a slot out of range. Cost O(1) (free, fixed), one
+    /// closest-point query (surface), or linear in the vertex's few segments (curve).
+    Vec3 project(Vertex v, const Vec3& p, Vec3* tangent_normal = nullptr) const;
+
+    const TriangleSurface* surface() const { return surface_; }
+
+    /// Overrides one vertex's role (for tests and callers with their own rules). A curve role
+    /// needs segments: pass them; they are copied (and ignored for other roles). Throws
+    /// std::invalid_argument for a vertex that was not live when the constraints were made, a
+    /// curve role without segments, or a surface role when surface() is nullptr.
+    void set_role(Vertex v, VertexRole r, std::span<const std::array<Vec3, 2>> curve_segments = {});
+
+private:
+    friend Result<VertexConstraints> make_constraints(const HexMesh&, const ConstraintOptions&);
+    std::vector<VertexRole> roles_;
+    const TriangleSurface* surface_ = nullptr;
+    std::shared_ptr<const TriangleSurface> own_surface_;  // the mesh's boundary when none is given
+    // Curve vertices: segments of their feature curve near them (CSR by vertex slot).
+    std::vector<std::int32_t> curve_start_;
+    std::vector<std::array<Vec3, 2>> curve_segments_;
+    std::vector<std::int32_t> curve_of_vertex_;  // slot -> row in curve_start_, or -1
+    std::vector<std::uint8_t> live_;             // slot -> 1 if the vertex was live
+    std::array<std::size_t, 4> counts_{};        // live vertices by role
+    std::vector<Vec3> fixed_positions_;          // slot -> position when the constraints were made
+};
+
+/// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;
+/// fixed lists and the fixed property on top. Cost O(V + F).
+/// Errors (ErrorCode::invalid): a fixed vertex that is not live; BoundaryMode::surface when the
+/// mesh has no boundary and no surface is given.
+Result<VertexConstraints> make_constraints(const HexMesh& mesh, const ConstraintOptions& options = {});
+
+}  // namespace hexsheet

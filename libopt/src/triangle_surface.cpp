@@ -1,0 +1,232 @@
+#include "hexsheet/opt/triangle_surface.h"
+
+// OpenMesh: the IO header before the mesh type, so that the readers are registered with it.
+// clang-format off
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+// clang-format on
+
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Simple_cartesian.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace hexsheet {
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using CgalPoint = Kernel::Point_3;
+using CgalTriangle = Kernel::Triangle_3;
+using CgalSegment = Kernel::Segment_3;
+using TrianglePrimitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<CgalTriangle>::const_iterator>;
+using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, TrianglePrimitive>>;
+using SegmentPrimitive = CGAL::AABB_segment_primitive<Kernel, std::vector<CgalSegment>::const_iterator>;
+using SegmentTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, SegmentPrimitive>>;
+
+// Double-precision points: OpenMesh's default TriMesh stores floats.
+struct OpenMeshTraits : OpenMesh::DefaultTraits {
+    using Point = OpenMesh::Vec3d;
+    using Normal = OpenMesh::Vec3d;
+};
+using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<OpenMeshTraits>;
+
+bool is_finite(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+CgalPoint to_cgal(const Vec3& p) { return {p.x, p.y, p.z}; }
+Vec3 from_cgal(const CgalPoint& p) { return {p.x(), p.y(), p.z()}; }
+
+// A triangle whose area is below this fraction of its longest edge squared is treated as the
+// segment of its longest edge: CGAL projects onto the supporting plane, which such a triangle
+// does not define well, and the segment is within 1e-12 relative of the triangle anyway.
+constexpr double degenerate_area_ratio = 1e-12;
+
+}  // namespace
+
+struct TriangleSurface::Impl {
+    std::vector<Vec3> points;
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    std::vector<Vec3> normals;  // unit, or zero for degenerate triangles
+    double diagonal = 0.0;
+    double area = 0.0;
+
+    // Proper triangles in one tree, degenerate ones (as their longest edge) in another; the
+    // parallel index arrays map tree entries back to triangle indices. The trees hold iterators
+    // into these vectors, so Impl never moves (TriangleSurface moves its pointer).
+    std::vector<CgalTriangle> tree_triangles;
+    std::vector<std::int32_t> tree_triangle_index;
+    std::vector<CgalSegment> tree_segments;
+    std::vector<std::int32_t> tree_segment_index;
+    TriangleTree triangle_tree;
+    SegmentTree segment_tree;
+
+    Impl(std::vector<Vec3> points_in, std::vector<std::array<std::int32_t, 3>> triangles_in)
+        : points(std::move(points_in)), triangles(std::move(triangles_in)) {
+        normals.resize(triangles.size());
+        Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        Vec3 hi = -lo;
+        for (std::size_t t = 0; t < triangles.size(); ++t) {
+            const Vec3& a = points[static_cast<std::size_t>(triangles[t][0])];
+            const Vec3& b = points[static_cast<std::size_t>(triangles[t][1])];
+            const Vec3& c = points[static_cast<std::size_t>(triangles[t][2])];
+            for (const Vec3* p : {&a, &b, &c})
+                for (int i = 0; i < 3; ++i) {
+                    lo[i] = std::min(lo[i], (*p)[i]);
+                    hi[i] = std::max(hi[i], (*p)[i]);
+                }
+            const Vec3 n = cross(b - a, c - a);
+            const double twice_area = length(n);
+            area += 0.5 * twice_area;
+            const double longest_squared = std::max({squared_length(b - a), squared_length(c - b), squared_length(a - c)});
+            if (twice_area > degenerate_area_ratio * longest_squared) {
+                normals[t] = n / twice_area;
+                tree_triangles.emplace_back(to_cgal(a), to_cgal(b), to_cgal(c));
+                tree_triangle_index.push_back(static_cast<std::int32_t>(t));
+            } else {
+                // The longest edge covers a collinear triangle.
+                const std::array<std::pair<const Vec3*, const Vec3*>, 3> edges{{{&a, &b}, {&b, &c}, {&c, &a}}};
+                const auto longest = *std::max_element(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
+                    return squared_length(*x.second - *x.first) < squared_length(*y.second - *y.first);
+                });
+                tree_segments.emplace_back(to_cgal(*longest.first), to_cgal(*longest.second));
+                tree_segment_index.push_back(static_cast<std::int32_t>(t));
+            }
+        }
+        if (!triangles.empty()) diagonal = length(hi - lo);
+        // Build both trees and their search hints now: later (const) queries then never build
+        // anything, which is what makes them safe to run from several threads.
+        if (!tree_triangles.empty()) {
+            triangle_tree.insert(tree_triangles.cbegin(), tree_triangles.cend());
+            triangle_tree.build();
+            triangle_tree.accelerate_distance_queries();
+        }
+        if (!tree_segments.empty()) {
+            segment_tree.insert(tree_segments.cbegin(), tree_segments.cend());
+            segment_tree.build();
+            segment_tree.accelerate_distance_queries();
+        }
+    }
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+};
+
+TriangleSurface::TriangleSurface(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TriangleSurface::TriangleSurface(TriangleSurface&&) noexcept = default;
+TriangleSurface& TriangleSurface::operator=(TriangleSurface&&) noexcept = default;
+TriangleSurface::~TriangleSurface() = default;
+
+Result<TriangleSurface> TriangleSurface::from_triangles(std::vector<Vec3> points, std::vector<std::array<std::int32_t, 3>> triangles) {
+    if (triangles.empty()) return make_error(ErrorCode::invalid, "triangle surface: no triangles");
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!is_finite(points[i]))
+            return make_error(ErrorCode::invalid, "triangle surface: point " + std::to_string(i) + " has a non-finite coordinate");
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (std::int32_t index : triangles[t])
+            if (index < 0 || static_cast<std::size_t>(index) >= points.size())
+                return make_error(ErrorCode::invalid, "triangle surface: triangle " + std::to_string(t) + " has vertex index " +
+                                                          std::to_string(index) + ", out of range for " + std::to_string(points.size()) +
+                                                          " points");
+    return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
+}
+
+Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (extension != ".off" && extension != ".obj" && extension != ".stl" && extension != ".ply")
+        return make_error(ErrorCode::unsupported,
+                          path + ": unknown surface format '" + extension + "' (expected .off, .obj, .stl or .ply)");
+    // OpenMesh only reports a bool; opening the file ourselves first tells a missing or
+    // unreadable file apart from one whose content OpenMesh rejects.
+    if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
+    OpenMeshTriangles mesh;
+    if (!OpenMesh::IO::read_mesh(mesh, path))
+        return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));
+
+    // TriMesh has split polygons into triangle fans while reading.
+    std::vector<Vec3> points;
+    points.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+        const auto& p = mesh.point(v);
+        points.push_back({p[0], p[1], p[2]});
+        if (!is_finite(points.back()))
+            return make_error(ErrorCode::parse, path + ": vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
+    }
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    triangles.reserve(mesh.n_faces());
+    for (auto f : mesh.faces()) {
+        std::array<std::int32_t, 3> t{};
+        int i = 0;
+        for (auto v : f.vertices()) {
+            if (i == 3) break;
+            t[static_cast<std::size_t>(i++)] = v.idx();
+        }
+        if (i == 3) triangles.push_back(t);
+    }
+    if (triangles.empty()) return make_error(ErrorCode::parse, path + ": the file holds no triangles");
+    return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
+}
+
+TriangleSurface TriangleSurface::from_boundary(const HexMesh& mesh) {
+    std::vector<Vec3> points(mesh.vertex_slots());
+    for (std::size_t i = 0; i < points.size(); ++i) points[i] = mesh.position(Vertex(static_cast<std::int32_t>(i)));
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    for (Face f : mesh.faces()) {
+        if (!mesh.is_boundary(f)) continue;
+        const auto q = mesh.halfface_vertices(mesh.boundary_halfface(f));
+        for (Vertex v : q)
+            if (!is_finite(mesh.position(v)))
+                throw std::invalid_argument("TriangleSurface::from_boundary: boundary vertex " + std::to_string(v.idx()) +
+                                            " has a non-finite coordinate");
+        // Split along the shorter diagonal: the better fit for a non-planar quad (ties: 0-2).
+        const double d02 = squared_length(mesh.position(q[2]) - mesh.position(q[0]));
+        const double d13 = squared_length(mesh.position(q[3]) - mesh.position(q[1]));
+        if (d02 <= d13) {
+            triangles.push_back({q[0].idx(), q[1].idx(), q[2].idx()});
+            triangles.push_back({q[0].idx(), q[2].idx(), q[3].idx()});
+        } else {
+            triangles.push_back({q[0].idx(), q[1].idx(), q[3].idx()});
+            triangles.push_back({q[1].idx(), q[2].idx(), q[3].idx()});
+        }
+    }
+    return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
+}
+
+SurfacePoint TriangleSurface::closest(const Vec3& p) const {
+    // A surface without triangles (from_boundary of an empty mesh) has no closest point.
+    SurfacePoint best{p, {0, 0, 0}, -1, std::numeric_limits<double>::infinity()};
+    const CgalPoint query = to_cgal(p);
+    if (!impl_->tree_triangles.empty()) {
+        const auto [point, id] = impl_->triangle_tree.closest_point_and_primitive(query);
+        const std::size_t t =
+            static_cast<std::size_t>(impl_->tree_triangle_index[static_cast<std::size_t>(id - impl_->tree_triangles.cbegin())]);
+        best = {from_cgal(point), impl_->normals[t], static_cast<std::int32_t>(t), length(from_cgal(point) - p)};
+    }
+    // A degenerate triangle wins only when strictly closer, so that a proper triangle beside it
+    // gives the normal.
+    if (!impl_->tree_segments.empty()) {
+        const auto [point, id] = impl_->segment_tree.closest_point_and_primitive(query);
+        const double distance = length(from_cgal(point) - p);
+        if (distance < best.distance) {
+            const std::size_t t =
+                static_cast<std::size_t>(impl_->tree_segment_index[static_cast<std::size_t>(id - impl_->tree_segments.cbegin())]);
+            best = {from_cgal(point), {0, 0, 0}, static_cast<std::int32_t>(t), distance};
+        }
+    }
+    return best;
+}
+
+std::span<const Vec3> TriangleSurface::points() const { return impl_->points; }
+std::span<const std::array<std::int32_t, 3>> TriangleSurface::triangles() const { return impl_->triangles; }
+double TriangleSurface::bounding_box_diagonal() const { return impl_->diagonal; }
+double TriangleSurface::area() const { return impl_->area; }
+
+}  // namespace hexsheet

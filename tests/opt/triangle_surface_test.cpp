@@ -1,0 +1,247 @@
+// Tests of TriangleSurface (libopt/src/triangle_surface.cpp): closest points, normals, reading
+// through OpenMesh, the boundary of a hex mesh, errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "hexsheet/hex/grid.h"
+#include "hexsheet/opt/triangle_surface.h"
+
+namespace hexsheet {
+namespace {
+
+void expect_vec_near(const Vec3& a, const Vec3& b, double tolerance = 1e-12) {
+    EXPECT_NEAR(a.x, b.x, tolerance);
+    EXPECT_NEAR(a.y, b.y, tolerance);
+    EXPECT_NEAR(a.z, b.z, tolerance);
+}
+
+// The unit square in z = 0, counter-clockwise seen from +z: triangle 0 below the diagonal y = x,
+// triangle 1 above it.
+TriangleSurface unit_square() {
+    return TriangleSurface::from_triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {{{0, 1, 2}}, {{0, 2, 3}}}).value();
+}
+
+std::filesystem::path temp_path(const std::string& file_name) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / "hexsheet_tests" / (std::string(info->test_suite_name()) + "." + info->name());
+    std::filesystem::create_directories(dir);
+    return dir / file_name;
+}
+
+void write_file(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream out(path);
+    out << text;
+}
+
+TEST(TriangleSurface, ClosestPointAboveTheSquare) {
+    const TriangleSurface s = unit_square();
+    const SurfacePoint above = s.closest({0.25, 0.75, 2.0});
+    expect_vec_near(above.point, {0.25, 0.75, 0.0});
+    expect_vec_near(above.normal, {0, 0, 1});
+    EXPECT_EQ(above.triangle, 1);
+    EXPECT_NEAR(above.distance, 2.0, 1e-12);
+
+    const SurfacePoint below = s.closest({0.7, 0.2, -3.0});
+    expect_vec_near(below.point, {0.7, 0.2, 0.0});
+    expect_vec_near(below.normal, {0, 0, 1});  // the winding's side, whichever side the query is on
+    EXPECT_EQ(below.triangle, 0);
+    EXPECT_NEAR(below.distance, 3.0, 1e-12);
+}
+
+TEST(TriangleSurface, ClosestPointOutsideIsOnTheBorder) {
+    const TriangleSurface s = unit_square();
+    const SurfacePoint side = s.closest({2.0, 0.5, -1.0});
+    expect_vec_near(side.point, {1.0, 0.5, 0.0});
+    EXPECT_NEAR(side.distance, std::sqrt(2.0), 1e-12);
+    const SurfacePoint corner = s.closest({-1.0, 2.0, 0.0});
+    expect_vec_near(corner.point, {0.0, 1.0, 0.0});
+    EXPECT_NEAR(corner.distance, std::sqrt(2.0), 1e-12);
+    EXPECT_EQ(corner.triangle, 1);  // only triangle 1 holds the corner (0, 1, 0)
+}
+
+TEST(TriangleSurface, AreaAndBoundingBox) {
+    const TriangleSurface s = unit_square();
+    EXPECT_NEAR(s.area(), 1.0, 1e-15);
+    EXPECT_NEAR(s.bounding_box_diagonal(), std::sqrt(2.0), 1e-15);
+    EXPECT_EQ(s.points().size(), 4u);
+    ASSERT_EQ(s.triangles().size(), 2u);
+    EXPECT_EQ(s.triangles()[1][2], 3);
+}
+
+TEST(TriangleSurface, BoundingBoxIgnoresUnusedPoints) {
+    const TriangleSurface s =
+        TriangleSurface::from_triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {100, 100, 100}}, {{{0, 1, 2}}}).value();
+    EXPECT_NEAR(s.bounding_box_diagonal(), std::sqrt(2.0), 1e-15);
+    EXPECT_NEAR(s.area(), 0.5, 1e-15);
+}
+
+TEST(TriangleSurface, DegenerateTriangleGivesDistanceButNoNormal) {
+    // Collinear, listed from +x to -x: the segment is the edge from point 0 to point 2.
+    const TriangleSurface s = TriangleSurface::from_triangles({{2, 0, 0}, {1, 0, 0}, {0, 0, 0}}, {{{0, 1, 2}}}).value();
+    for (double x : {0.25, 0.5, 1.5, 1.75}) {
+        const SurfacePoint c = s.closest({x, 1.0, 0.0});
+        expect_vec_near(c.point, {x, 0.0, 0.0});
+        expect_vec_near(c.normal, {0, 0, 0});
+        EXPECT_EQ(c.triangle, 0);
+        EXPECT_NEAR(c.distance, 1.0, 1e-12);
+    }
+    EXPECT_EQ(s.area(), 0.0);
+}
+
+TEST(TriangleSurface, ProperTriangleWinsOverDegenerateOneAtTheSameDistance) {
+    // The square plus a zero-area triangle along its edge y = 0.
+    const TriangleSurface s = TriangleSurface::from_triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0, 0}},
+                                                              {{{0, 1, 4}}, {{0, 1, 2}}, {{0, 2, 3}}})
+                                  .value();
+    const SurfacePoint c = s.closest({0.5, -1.0, 1.0});
+    expect_vec_near(c.point, {0.5, 0.0, 0.0});
+    EXPECT_EQ(c.triangle, 1);
+    expect_vec_near(c.normal, {0, 0, 1});
+}
+
+TEST(TriangleSurface, FromTrianglesErrors) {
+    auto no_triangles = TriangleSurface::from_triangles({{0, 0, 0}}, {});
+    ASSERT_FALSE(no_triangles.ok());
+    EXPECT_NE(no_triangles.error().message.find("no triangles"), std::string::npos) << no_triangles.error().message;
+
+    auto out_of_range = TriangleSurface::from_triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{{0, 1, 3}}});
+    ASSERT_FALSE(out_of_range.ok());
+    EXPECT_EQ(out_of_range.error().code, ErrorCode::invalid);
+    EXPECT_NE(out_of_range.error().message.find("out of range"), std::string::npos) << out_of_range.error().message;
+
+    auto negative = TriangleSurface::from_triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{{0, -1, 2}}});
+    EXPECT_FALSE(negative.ok());
+
+    auto nan = TriangleSurface::from_triangles({{0, 0, 0}, {1, std::numeric_limits<double>::quiet_NaN(), 0}, {0, 1, 0}}, {{{0, 1, 2}}});
+    ASSERT_FALSE(nan.ok());
+    EXPECT_NE(nan.error().message.find("non-finite"), std::string::npos) << nan.error().message;
+    EXPECT_NE(nan.error().message.find("point 1"), std::string::npos) << nan.error().message;
+}
+
+TEST(TriangleSurface, ReadOffSplitsTheQuad) {
+    const auto path = temp_path("square.off");
+    write_file(path, "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+    auto s = TriangleSurface::read(path.string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s.value().triangles().size(), 2u);
+    EXPECT_EQ(s.value().points().size(), 4u);
+    EXPECT_NEAR(s.value().area(), 1.0, 1e-12);
+    const SurfacePoint c = s.value().closest({0.5, 0.25, 1.0});
+    expect_vec_near(c.point, {0.5, 0.25, 0.0});
+    expect_vec_near(c.normal, {0, 0, 1});
+}
+
+TEST(TriangleSurface, ReadObjTetrahedron) {
+    const auto path = temp_path("tet.OBJ");  // the extension is matched without case
+    write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+    auto s = TriangleSurface::read(path.string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s.value().triangles().size(), 4u);
+    // Three right triangles of area 1/2 and one equilateral triangle of side sqrt(2).
+    EXPECT_NEAR(s.value().area(), 1.5 + std::sqrt(3.0) / 2.0, 1e-12);
+    const SurfacePoint c = s.value().closest({0.25, 0.25, -1.0});
+    expect_vec_near(c.point, {0.25, 0.25, 0.0});
+    expect_vec_near(c.normal, {0, 0, -1});  // faces wound outward
+}
+
+TEST(TriangleSurface, ReadMissingFileNamesThePath) {
+    const std::string path = (std::filesystem::temp_directory_path() / "hexsheet_tests" / "no_such_surface.off").string();
+    auto s = TriangleSurface::read(path);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().code, ErrorCode::io);
+    EXPECT_NE(s.error().message.find(path), std::string::npos) << s.error().message;
+}
+
+TEST(TriangleSurface, ReadUnknownExtension) {
+    const auto path = temp_path("square.xyz");
+    write_file(path, "0 0 0\n");
+    auto s = TriangleSurface::read(path.string());
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().code, ErrorCode::unsupported);
+    EXPECT_NE(s.error().message.find(path.string()), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find(".xyz"), std::string::npos) << s.error().message;
+}
+
+TEST(TriangleSurface, ReadFileWithoutFaces) {
+    const auto path = temp_path("points.off");
+    write_file(path, "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n");
+    auto s = TriangleSurface::read(path.string());
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find(path.string()), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find("no triangles"), std::string::npos) << s.error().message;
+}
+
+TEST(TriangleSurface, FromBoundaryOfOneHex) {
+    const HexMesh mesh = make_grid(1, 1, 1);
+    const TriangleSurface s = TriangleSurface::from_boundary(mesh);
+    EXPECT_EQ(s.points().size(), 8u);
+    ASSERT_EQ(s.triangles().size(), 12u);
+    EXPECT_NEAR(s.area(), 6.0, 1e-12);
+    EXPECT_NEAR(s.bounding_box_diagonal(), std::sqrt(3.0), 1e-12);
+    // Every triangle is wound outward: its normal points away from the centre.
+    const Vec3 centre{0.5, 0.5, 0.5};
+    for (const auto& t : s.triangles()) {
+        const Vec3 a = s.points()[static_cast<std::size_t>(t[0])], b = s.points()[static_cast<std::size_t>(t[1])],
+                   c = s.points()[static_cast<std::size_t>(t[2])];
+        EXPECT_GT(dot(cross(b - a, c - a), (a + b + c) / 3.0 - centre), 0.0);
+    }
+    const SurfacePoint top = s.closest({0.3, 0.6, 2.0});
+    expect_vec_near(top.point, {0.3, 0.6, 1.0});
+    expect_vec_near(top.normal, {0, 0, 1});
+    const SurfacePoint left = s.closest({-1.0, 0.5, 0.4});
+    expect_vec_near(left.point, {0.0, 0.5, 0.4});
+    expect_vec_near(left.normal, {-1, 0, 0});
+    // From inside, the nearest face wins.
+    const SurfacePoint inside = s.closest({0.5, 0.9, 0.5});
+    expect_vec_near(inside.point, {0.5, 1.0, 0.5});
+    expect_vec_near(inside.normal, {0, 1, 0});
+}
+
+TEST(TriangleSurface, FromBoundaryOfGridSkipsInteriorFaces) {
+    const HexMesh mesh = make_grid(2, 2, 2);
+    const TriangleSurface s = TriangleSurface::from_boundary(mesh);
+    EXPECT_EQ(s.points().size(), 27u);
+    EXPECT_EQ(s.triangles().size(), 2u * 24u);  // 24 boundary quads
+    EXPECT_NEAR(s.area(), 6.0, 1e-12);
+    for (const auto& t : s.triangles())
+        for (std::int32_t i : t) EXPECT_NE(i, 13);  // the centre vertex is on no boundary face
+}
+
+TEST(TriangleSurface, ConcurrentQueriesAgreeWithSerialOnes) {
+    const HexMesh mesh = make_grid(6, 5, 4);
+    const TriangleSurface s = TriangleSurface::from_boundary(mesh);
+    std::vector<Vec3> queries;
+    for (int i = 0; i < 400; ++i) queries.push_back({-0.5 + 0.005 * i, 0.3 + 0.001 * i, 1.5 - 0.006 * i});
+    std::vector<SurfacePoint> serial;
+    for (const Vec3& q : queries) serial.push_back(s.closest(q));
+    std::vector<std::vector<SurfacePoint>> parallel(4);
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < parallel.size(); ++t)
+        threads.emplace_back([&, t] {
+            for (const Vec3& q : queries) parallel[t].push_back(s.closest(q));
+        });
+    for (auto& thread : threads) thread.join();
+    for (const auto& results : parallel) {
+        ASSERT_EQ(results.size(), serial.size());
+        for (std::size_t i = 0; i < serial.size(); ++i) EXPECT_DOUBLE_EQ(results[i].distance, serial[i].distance);
+    }
+}
+
+TEST(TriangleSurface, MovedSurfaceKeepsWorking) {
+    TriangleSurface a = unit_square();
+    TriangleSurface b = std::move(a);
+    EXPECT_NEAR(b.closest({0.5, 0.5, 1.0}).distance, 1.0, 1e-12);
+    TriangleSurface c = TriangleSurface::from_boundary(make_grid(1, 1, 1));
+    c = std::move(b);
+    EXPECT_EQ(c.triangles().size(), 2u);
+    EXPECT_NEAR(c.closest({0.5, 0.5, -2.0}).distance, 2.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace hexsheet
