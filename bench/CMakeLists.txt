@@ -2,6 +2,7 @@
 #   kernel_bench    build, adjacency passes and memory per hex of the hex kernel
 #   sheet_bench     all sheets / chords, one sheet from one edge, extract sheet, pillow
 #   quality_bench   hex_metrics / hex_scaled_jacobian / summarize_quality over a perturbed grid
+#   opt_bench       untangle / optimise / smooth on the optimiser cases (a table for docs/benchmarks.md)
 #   vtk_peer_bench  the same work in VTK 9 plus both programs above, so one run times both sides;
 #                   built only when VTK 9 is installed (scripts/install-bench-deps.sh), so the
 #                   normal CI build does not need it.
@@ -26,3 +27,8 @@ if(VTK_FOUND)
 else()
   message(STATUS "hexsheet bench: VTK 9 not found, vtk_peer_bench skipped (scripts/install-bench-deps.sh installs it)")
 endif()
+
+# The optimiser table of docs/benchmarks.md (plain program: each run takes seconds).
+add_executable(opt_bench opt_bench.cpp)
+target_include_directories(opt_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(opt_bench PRIVATE hexsheet::opt hexsheet::sheet hexsheet_warnings)

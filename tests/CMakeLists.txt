@@ -34,3 +34,13 @@ add_executable(sheet_tests ${HEXSHEET_SHEET_TESTS})
 target_link_libraries(sheet_tests PRIVATE hexsheet::sheet GTest::gtest_main hexsheet_warnings)
 target_include_directories(sheet_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(sheet_tests DISCOVERY_TIMEOUT 60)
+
+# libopt: constraints, surfaces, smoothers, the optimiser (cases built by tests/opt/opt_cases.h,
+# which uses libsheet's pillow for the pillowed balls).
+file(GLOB HEXSHEET_OPT_TESTS CONFIGURE_DEPENDS opt/*_test.cpp opt/regression_*.cpp)
+add_executable(opt_tests ${HEXSHEET_OPT_TESTS})
+target_link_libraries(opt_tests PRIVATE hexsheet::opt hexsheet::sheet GTest::gtest_main hexsheet_warnings)
+target_include_directories(opt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(opt_tests PRIVATE HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(opt_tests DISCOVERY_TIMEOUT 60)

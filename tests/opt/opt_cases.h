@@ -4,7 +4,7 @@
 // sliding-boundary runs:
 //
 //   perturbed_grid(n, a, seed)    n^3 hexes of [0,1]^3, interior vertices jittered by +-a h.
-//   ball_mapped_grid(n, a, seed)  n^3 hexes of [-1,1]^3 mapped radially onto the unit ball, then
+//   ball_mapped_grid(n, a, seed)  n^3 hexes of [-1,1]^3 mapped onto the unit ball (elliptical map), then
 //                                 interior vertices jittered by +-a h.
 //   pillowed_ball(n, a, seed)     the hexes of an n^3 grid of [-1,1]^3 inside a ball, one pillow
 //                                 layer whose outer nodes lie on the sphere of radius 0.9, then
@@ -111,10 +111,16 @@ inline HexMesh perturbed_grid(int n, double amplitude, std::uint32_t seed = defa
 inline HexMesh ball_mapped_grid(int n, double amplitude, std::uint32_t seed = default_seed) {
     detail::require_case_arguments("ball_mapped_grid", n, amplitude);
     HexMesh mesh = make_grid(n, n, n, {-1, -1, -1}, {1, 1, 1});
+    // The elliptical cube-to-ball map x' = x sqrt(1 - y^2/2 - z^2/2 + y^2 z^2/3) (and cyclic): the
+    // cube's faces land on the unit sphere. With it, the best minimum scaled Jacobian any
+    // fixed-boundary method can reach at n = 30 is 0.026 (704 corners have all four vertices on
+    // the boundary), the figure the issue reports for Mesquite; a radial map would cap it at 0.015.
     for (Vertex v : mesh.vertices()) {
         const Vec3& p = mesh.position(v);
-        double inf_norm = std::fmax(std::fabs(p.x), std::fmax(std::fabs(p.y), std::fabs(p.z)));
-        mesh.set_position(v, detail::radial_to(p, inf_norm));
+        const double x2 = p.x * p.x, y2 = p.y * p.y, z2 = p.z * p.z;
+        mesh.set_position(v, {p.x * std::sqrt(std::fmax(0.0, 1 - y2 / 2 - z2 / 2 + y2 * z2 / 3)),
+                              p.y * std::sqrt(std::fmax(0.0, 1 - z2 / 2 - x2 / 2 + z2 * x2 / 3)),
+                              p.z * std::sqrt(std::fmax(0.0, 1 - x2 / 2 - y2 / 2 + x2 * y2 / 3))});
     }
     detail::jitter_interior(mesh, amplitude * 2.0 / n, seed);
     return mesh;

@@ -37,6 +37,11 @@ public:
     T& value() & { check(); return std::get<0>(state_); }
     const T& value() const& { check(); return std::get<0>(state_); }
     T&& value() && { check(); return std::get<0>(std::move(state_)); }
+    /// Like std::expected: *r and r->member are the value (and throw like value() on an error).
+    T& operator*() & { return value(); }
+    const T& operator*() const& { return value(); }
+    T* operator->() { return &value(); }
+    const T* operator->() const { return &value(); }
 
     /// The error; only valid when !ok().
     const Error& error() const { return std::get<1>(state_); }

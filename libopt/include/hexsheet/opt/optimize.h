@@ -1,0 +1,118 @@
+// Untangling and shape optimisation of hex meshes by moving vertices: the Ceres-based optimiser.
+//
+// Quality is judged at the 9 Jacobians Verdict uses per hex: the 8 corner matrices
+// A = [p_a - p_k, p_b - p_k, p_c - p_k] (the corner's three neighbours, right-handed) and the
+// centre's principal axes. Each gives one term; the objective is their sum:
+//   condition   |A|_F |adj A|_F / (3 chi(det A))             (= |A|_F |A^-1|_F / 3 when valid)
+//   mean_ratio  |A|_F^2 / (3 chi(det A)^(2/3))               (= 1 / mean ratio when valid)
+//   scaled_jacobian |a0| |a1| |a2| / chi(det A)               (= 1 / corner scaled Jacobian)
+// with chi(d, eps) = (d + sqrt(d^2 + eps^2)) / 2, a determinant that stays positive for inverted
+// corners. Untangling drives eps to 0 (Garanzha et al. 2021's schedule, after Escobar et al.
+// 2003): the same objective pulls inverted corners out and then becomes a barrier that keeps
+// them valid. Determinants are measured in units of the mesh's mean edge length cubed, so results
+// do not change when a mesh is scaled. Knupp's untangle metric sum (|d - b| - (d - b))^3, b a
+// fraction of the mean corner determinant, is available for untangling too.
+//
+// Two Ceres configurations: line-search L-BFGS over one gradient problem (the default: memory
+// O(vertices), threaded evaluation), and trust-region Levenberg-Marquardt with sparse Cholesky
+// (SuiteSparse) over one AutoDiff residual block per term, which converges in fewer iterations on
+// small meshes and needs more memory. Fixed vertices are constants; surface and curve vertices
+// move in their tangent spaces and are projected back after every step (a Ceres manifold).
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "hexsheet/hex/mesh.h"
+#include "hexsheet/hex/result.h"
+#include "hexsheet/opt/hex_quality_measures.h"
+#include "hexsheet/opt/vertex_constraints.h"
+
+namespace hexsheet {
+
+enum class ShapeObjective {
+    condition,        ///< |A|_F |A^-1|_F / 3 per term
+    mean_ratio,       ///< 1 / (3 det(A)^(2/3) / |A|_F^2) per term
+    scaled_jacobian,  ///< |a0| |a1| |a2| / det A per term: the inverse of Verdict's corner scaled Jacobian
+};
+enum class UntangleObjective { regularized, knupp };
+enum class SolverKind { lbfgs, trust_region };
+/// The linear solver inside the trust-region steps.
+enum class TrustRegionLinearSolver { sparse_cholesky, conjugate_gradients };
+
+struct OptimizeOptions {
+    ShapeObjective objective = ShapeObjective::mean_ratio;
+    UntangleObjective untangle_objective = UntangleObjective::regularized;
+    SolverKind solver = SolverKind::lbfgs;
+    TrustRegionLinearSolver linear_solver = TrustRegionLinearSolver::sparse_cholesky;
+    /// Iterations of the solver for the shape phase (L-BFGS iterations or trust-region steps).
+    int max_iterations = 400;
+    /// After the shape objective converges, at most this many iterations on the scaled-Jacobian
+    /// objective (the measure Verdict's acceptable range and our benchmarks judge); kept only if
+    /// the minimum scaled Jacobian does not drop. 0 disables; ignored when objective is already
+    /// scaled_jacobian.
+    int polish_iterations = 50;
+    /// Outer rounds of the untangling schedule (each a short solve with a smaller eps).
+    int max_untangle_rounds = 60;
+    /// Stop the shape phase when the relative decrease of the objective over an iteration is below
+    /// this.
+    double function_tolerance = 1e-9;
+    /// Wall-clock limit for the whole run, seconds (0: none).
+    double time_limit_seconds = 0.0;
+    /// Threads for evaluation and Ceres (0: all hardware threads).
+    int threads = 0;
+    /// Local (spot) mode: when > 0, only hexes whose scaled Jacobian is below this, and `rings`
+    /// layers of hexes around them, have their vertices moved. 0 optimises the whole mesh.
+    double local_threshold = 0.0;
+    int rings = 2;
+    /// Optional per-cell target Jacobian W (row-major 3x3, indexed by cell slot): the terms judge
+    /// A W^-1 instead of A, so W is the shape a corner should have. Empty: the unit cube.
+    std::vector<std::array<double, 9>> targets;
+    /// Also try a start from Laplacian smoothing (of the movable vertices only) and begin from
+    /// whichever of it and the input has fewer inverted hexes, then the higher minimum scaled
+    /// Jacobian. Cheap (a few dozen sweeps) and often untangles perturbed meshes outright.
+    bool smoothing_start = true;
+    /// Progress lines on stderr (phase, iteration, objective, inverted) at most once a second.
+    bool progress = false;
+};
+
+/// What a run did. Times are wall-clock seconds.
+struct OptimizeSummary {
+    HexQualityMeasures before;
+    HexQualityMeasures after;
+    std::size_t free_vertices = 0;   ///< vertices moved in space
+    std::size_t surface_vertices = 0;///< vertices sliding on the surface
+    std::size_t curve_vertices = 0;  ///< vertices sliding along feature curves
+    std::size_t fixed_vertices = 0;
+    std::size_t optimized_cells = 0; ///< hexes whose terms were in the objective
+    int untangle_rounds = 0;
+    int iterations = 0;              ///< solver iterations over all phases
+    double objective_before = 0.0;   ///< the shape objective (sum over terms; NaN if tangled)
+    double objective_after = 0.0;
+    double untangle_seconds = 0.0;
+    double shape_seconds = 0.0;
+    double total_seconds = 0.0;
+    /// Why the run stopped: "converged", "iteration limit", "time limit", "no progress",
+    /// "nothing to do", "kept input" (the result would have been worse than the input).
+    std::string termination;
+    /// Cells still inverted at the end (empty when untangled), in index order.
+    std::vector<Cell> still_inverted;
+    /// One paragraph for people, like Ceres' BriefReport.
+    std::string brief_report() const;
+};
+
+/// Untangles: moves the vertices the constraints allow until no hex has a non-positive Jacobian,
+/// or the schedule runs out. Never makes the mesh worse: the state with the fewest inverted hexes
+/// (then the higher minimum scaled Jacobian) is kept. The result never holds NaN.
+/// Errors (ErrorCode::invalid): constraints built for another mesh (sizes differ), a mesh with no
+/// cells. A mesh that cannot be fully untangled is not an error: see summary.still_inverted.
+Result<OptimizeSummary> untangle(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
+
+/// Untangles when needed, then minimises the shape objective. The result has no more inverted
+/// hexes than the input and, among states with that count, the best minimum scaled Jacobian seen
+/// by the end of each phase (so never a lower one than the input's).
+Result<OptimizeSummary> optimize(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
+
+}  // namespace hexsheet

@@ -1,0 +1,171 @@
+#include "hex_objective.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace hexsheet::opt_detail {
+namespace {
+
+bool invert3(const std::array<double, 9>& w, std::array<double, 9>& out) {
+    const double det = w[0] * (w[4] * w[8] - w[5] * w[7]) - w[1] * (w[3] * w[8] - w[5] * w[6]) + w[2] * (w[3] * w[7] - w[4] * w[6]);
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    const double s = 1.0 / det;
+    out = {(w[4] * w[8] - w[5] * w[7]) * s, (w[2] * w[7] - w[1] * w[8]) * s, (w[1] * w[5] - w[2] * w[4]) * s,
+           (w[5] * w[6] - w[3] * w[8]) * s, (w[0] * w[8] - w[2] * w[6]) * s, (w[2] * w[3] - w[0] * w[5]) * s,
+           (w[3] * w[7] - w[4] * w[6]) * s, (w[1] * w[6] - w[0] * w[7]) * s, (w[0] * w[4] - w[1] * w[3]) * s};
+    return true;
+}
+
+}  // namespace
+
+HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
+                           const std::vector<std::array<double, 9>>& targets, int threads)
+    : cells_(std::move(cells)), movable_(std::move(movable)), threads_(threads) {
+    arena_ = std::make_unique<tbb::task_arena>(threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency());
+    positions_.resize(mesh.vertex_slots());
+    for (Vertex v : mesh.vertices()) positions_[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+    variable_of_.assign(mesh.vertex_slots(), -1);
+    for (std::size_t i = 0; i < movable_.size(); ++i) variable_of_[static_cast<std::size_t>(movable_[i].idx())] = static_cast<std::int32_t>(i);
+    cell_slots_.reserve(cells_.size());
+    double edge_sum = 0.0;
+    std::size_t edge_count = 0;
+    for (Cell c : cells_) {
+        std::array<std::int32_t, 8> s{};
+        const auto& cv = mesh.cell_vertices(c);
+        for (int k = 0; k < 8; ++k) s[static_cast<std::size_t>(k)] = cv[static_cast<std::size_t>(k)].idx();
+        cell_slots_.push_back(s);
+        for (const auto& e : hex_tables::edge_vertices) {
+            edge_sum += length(mesh.position(cv[static_cast<std::size_t>(e[0])]) - mesh.position(cv[static_cast<std::size_t>(e[1])]));
+            ++edge_count;
+        }
+    }
+    // Determinants are compared in units of the mean edge length cubed: scale invariance.
+    if (edge_count > 0 && edge_sum > 0.0 && std::isfinite(edge_sum)) length_scale_ = edge_sum / static_cast<double>(edge_count);
+    if (!targets.empty()) {
+        if (targets.size() != mesh.cell_slots())
+            throw std::invalid_argument("optimize: targets must hold one matrix per cell slot (" + std::to_string(mesh.cell_slots()) + "), got " + std::to_string(targets.size()));
+        target_inverse_.resize(cells_.size());
+        for (std::size_t i = 0; i < cells_.size(); ++i)
+            if (!invert3(targets[static_cast<std::size_t>(cells_[i].idx())], target_inverse_[i]))
+                throw std::invalid_argument("optimize: the target matrix of cell " + std::to_string(cells_[i].idx()) + " is singular");
+    }
+}
+
+std::vector<double> HexObjective::variables() const {
+    std::vector<double> x(variable_count());
+    for (std::size_t i = 0; i < movable_.size(); ++i) {
+        const Vec3& p = positions_[static_cast<std::size_t>(movable_[i].idx())];
+        x[3 * i] = p.x;
+        x[3 * i + 1] = p.y;
+        x[3 * i + 2] = p.z;
+    }
+    return x;
+}
+
+std::vector<double> HexObjective::variables_of(const HexMesh& mesh) const {
+    std::vector<double> x(variable_count());
+    for (std::size_t i = 0; i < movable_.size(); ++i) {
+        const Vec3& p = mesh.position(movable_[i]);
+        x[3 * i] = p.x;
+        x[3 * i + 1] = p.y;
+        x[3 * i + 2] = p.z;
+    }
+    return x;
+}
+
+void HexObjective::write_back(const std::vector<double>& x, HexMesh& mesh) const {
+    for (std::size_t i = 0; i < movable_.size(); ++i) {
+        const Vec3 p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+        mesh.set_position(movable_[i], p);
+        positions_[static_cast<std::size_t>(movable_[i].idx())] = p;
+    }
+}
+
+const double* HexObjective::target_inverse(std::size_t cell_index) const {
+    return target_inverse_.empty() ? nullptr : target_inverse_[cell_index].data();
+}
+
+double HexObjective::evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats) const {
+    for (std::size_t i = 0; i < movable_.size(); ++i)
+        positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+    const std::size_t n = variable_count();
+    const double inv_scale = 1.0 / length_scale_;
+    for (Accumulator& a : locals_) {
+        a.sum = 0.0;
+        a.min_det = std::numeric_limits<double>::infinity();
+        a.nonpositive = 0;
+        if (gradient) std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
+    }
+    auto body = [&](const tbb::blocked_range<std::size_t>& range) {
+        Accumulator& acc = locals_.local();
+        if (gradient && acc.gradient.size() != n) acc.gradient.assign(n, 0.0);
+        for (std::size_t ci = range.begin(); ci != range.end(); ++ci) {
+            const auto& slots = cell_slots_[ci];
+            std::array<Vec3, 8> p;
+            for (int k = 0; k < 8; ++k) p[static_cast<std::size_t>(k)] = positions_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])] * inv_scale;
+            const double* w_inv = target_inverse(ci);
+            std::array<Vec3, 8> g{};
+            for (int t = 0; t < terms_per_hex; ++t) {
+                double a[3][3];
+                term_columns(p, t, a);
+                double b[3][3];
+                if (w_inv) apply_target(a, w_inv, b);
+                else std::copy(&a[0][0], &a[0][0] + 9, &b[0][0]);
+                TermGradient tg = term_gradient(settings.kind, b, settings.eps, settings.beta);
+                if (settings.power != 1.0 && settings.kind != TermKind::knupp) {
+                    const double scale = settings.power * std::pow(tg.value, settings.power - 1.0);
+                    tg.value = std::pow(tg.value, settings.power);
+                    for (auto& row : tg.grad)
+                        for (double& v : row) v *= scale;
+                }
+                acc.sum += tg.value;
+                acc.min_det = std::min(acc.min_det, tg.det);
+                if (tg.det <= 0.0) ++acc.nonpositive;
+                if (gradient) {
+                    double ga[3][3];
+                    if (w_inv) pull_back_target(tg.grad, w_inv, ga);
+                    else std::copy(&tg.grad[0][0], &tg.grad[0][0] + 9, &ga[0][0]);
+                    scatter_term_gradient(t, ga, inv_scale, g);
+                }
+            }
+            if (gradient) {
+                for (int k = 0; k < 8; ++k) {
+                    const std::int32_t var = variable_of_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])];
+                    if (var < 0) continue;
+                    double* out = acc.gradient.data() + 3 * static_cast<std::size_t>(var);
+                    out[0] += g[static_cast<std::size_t>(k)].x;
+                    out[1] += g[static_cast<std::size_t>(k)].y;
+                    out[2] += g[static_cast<std::size_t>(k)].z;
+                }
+            }
+        }
+    };
+    arena_->execute([&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.size(), 256), body); });
+
+    double sum = 0.0;
+    EvaluationStats s;
+    s.min_det = std::numeric_limits<double>::infinity();
+    if (gradient) std::fill(gradient, gradient + n, 0.0);
+    for (Accumulator& a : locals_) {
+        if (gradient && a.gradient.size() != n) continue;  // a thread that took no range this time
+        sum += a.sum;
+        s.min_det = std::min(s.min_det, a.min_det);
+        s.nonpositive += a.nonpositive;
+        if (gradient)
+            for (std::size_t i = 0; i < n; ++i) gradient[i] += a.gradient[i];
+    }
+    const double norm = term_count() > 0 ? 1.0 / static_cast<double>(term_count()) : 0.0;
+    if (gradient)
+        for (std::size_t i = 0; i < n; ++i) gradient[i] *= norm;
+    if (stats) *stats = s;
+    return sum * norm;
+}
+
+}  // namespace hexsheet::opt_detail

@@ -1,0 +1,90 @@
+// The objective the solvers minimise: the mean over a set of hexes of their 9 Jacobian terms,
+// as a function of the positions of the movable vertices. Threaded (TBB), allocation-free per
+// evaluation after construction.
+#pragma once
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+
+#include <array>
+#include <limits>
+#include <memory>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hex_terms.h"
+#include "hexsheet/hex/mesh.h"
+#include "hexsheet/opt/vertex_constraints.h"
+
+namespace hexsheet::opt_detail {
+
+struct TermSettings {
+    TermKind kind = TermKind::mean_ratio;
+    double eps = 1e-9;   ///< determinant regularisation, in units of length_scale^3
+    double beta = 0.0;   ///< Knupp's threshold, in the same units
+    double power = 1.0;  ///< each shape term is raised to this power (> 1 weighs bad corners more)
+};
+
+/// What one evaluation saw besides the value.
+struct EvaluationStats {
+    double min_det = 0.0;           ///< smallest normalised term determinant
+    std::size_t nonpositive = 0;    ///< terms with det <= 0
+};
+
+class HexObjective {
+public:
+    /// `cells`: the hexes whose terms are summed. `movable`: the vertices that are variables, in
+    /// variable order (3 coordinates each). Vertices of `cells` not in `movable` are constants at
+    /// their current mesh positions. `targets` as in OptimizeOptions (empty or one per cell slot).
+    HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
+                 const std::vector<std::array<double, 9>>& targets, int threads);
+
+    std::size_t variable_count() const { return 3 * movable_.size(); }
+    const std::vector<Vertex>& movable() const { return movable_; }
+    const std::vector<Cell>& cells() const { return cells_; }
+    double length_scale() const { return length_scale_; }
+    std::size_t term_count() const { return cells_.size() * terms_per_hex; }
+
+    /// The current positions of the movable vertices, as variables.
+    std::vector<double> variables() const;
+    /// The movable vertices' positions in `mesh` (which has the same slots), as variables.
+    std::vector<double> variables_of(const HexMesh& mesh) const;
+    /// Writes variables back into a mesh (the one this was built from).
+    void write_back(const std::vector<double>& x, HexMesh& mesh) const;
+
+    /// Mean term value at x; gradient (size variable_count()) when not null. Non-finite values
+    /// propagate (the solvers treat them as failed evaluations).
+    double evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats = nullptr) const;
+
+    /// The 9 vertex indices (into the variable/constant layout) of one term: used by the
+    /// trust-region solver to build residual blocks.
+    const std::array<std::int32_t, 8>& cell_slots(std::size_t cell_index) const { return cell_slots_[cell_index]; }
+    /// Positions of all vertex slots (constants and the values last written by set_positions).
+    const std::vector<Vec3>& positions() const { return positions_; }
+    const double* target_inverse(std::size_t cell_index) const;
+    /// slot -> variable index or -1
+    std::int32_t variable_of(std::int32_t slot) const { return variable_of_[static_cast<std::size_t>(slot)]; }
+
+private:
+    struct Accumulator {
+        std::vector<double> gradient;
+        double sum = 0.0;
+        double min_det = std::numeric_limits<double>::infinity();
+        std::size_t nonpositive = 0;
+    };
+    std::vector<Cell> cells_;
+    std::vector<Vertex> movable_;
+    std::vector<std::array<std::int32_t, 8>> cell_slots_;
+    std::vector<std::int32_t> variable_of_;
+    mutable std::vector<Vec3> positions_;
+    std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets
+    double length_scale_ = 1.0;
+    int threads_ = 0;
+    // Built once: a task arena of the requested size and per-thread accumulators, so an
+    // evaluation allocates nothing.
+    std::unique_ptr<tbb::task_arena> arena_;
+    mutable tbb::enumerable_thread_specific<Accumulator> locals_;
+};
+
+}  // namespace hexsheet::opt_detail

@@ -1,0 +1,419 @@
+// The optimiser's driver: choose the hexes and vertices, untangle with a shrinking
+// regularisation, minimise the shape objective, keep the best state seen.
+#include "hexsheet/opt/optimize.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+
+#include "hex_objective.h"
+#include "hexsheet/hex/quality_hex.h"
+#include "hexsheet/opt/smooth.h"
+#include "solvers.h"
+
+namespace hexsheet {
+namespace {
+
+using opt_detail::HexObjective;
+using opt_detail::SolveOutcome;
+using opt_detail::SolveSettings;
+using opt_detail::TermKind;
+using opt_detail::TermSettings;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Selection {
+    std::vector<Cell> term_cells;
+    std::vector<Vertex> movable;
+};
+
+/// The hexes to improve (all, or the bad ones and `rings` layers around them), the vertices of
+/// those hexes that may move, and every hex touching a moving vertex (their terms change too).
+Selection select(const HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options) {
+    std::vector<char> in_region(mesh.cell_slots(), 0);
+    if (options.local_threshold > 0.0) {
+        std::vector<Cell> frontier;
+        for (Cell c : mesh.cells()) {
+            const auto p = mesh.cell_points(c);
+            if (hex_jacobian(p) <= 0.0 || hex_scaled_jacobian(p) < options.local_threshold) {
+                in_region[static_cast<std::size_t>(c.idx())] = 1;
+                frontier.push_back(c);
+            }
+        }
+        for (int ring = 0; ring < options.rings && !frontier.empty(); ++ring) {
+            std::vector<Cell> next;
+            for (Cell c : frontier)
+                for (Vertex v : mesh.cell_vertices(c))
+                    for (Cell n : mesh.vertex_cells(v))
+                        if (!in_region[static_cast<std::size_t>(n.idx())]) {
+                            in_region[static_cast<std::size_t>(n.idx())] = 1;
+                            next.push_back(n);
+                        }
+            frontier = std::move(next);
+        }
+    } else {
+        for (Cell c : mesh.cells()) in_region[static_cast<std::size_t>(c.idx())] = 1;
+    }
+    Selection s;
+    std::vector<char> is_movable(mesh.vertex_slots(), 0);
+    for (Cell c : mesh.cells()) {
+        if (!in_region[static_cast<std::size_t>(c.idx())]) continue;
+        for (Vertex v : mesh.cell_vertices(c)) {
+            auto& m = is_movable[static_cast<std::size_t>(v.idx())];
+            if (!m && constraints.role(v) != VertexRole::fixed) {
+                m = 1;
+                s.movable.push_back(v);
+            }
+        }
+    }
+    std::sort(s.movable.begin(), s.movable.end());
+    std::vector<char> is_term(mesh.cell_slots(), 0);
+    for (Vertex v : s.movable)
+        for (Cell c : mesh.vertex_cells(v)) is_term[static_cast<std::size_t>(c.idx())] = 1;
+    for (Cell c : mesh.cells())
+        if (is_term[static_cast<std::size_t>(c.idx())]) s.term_cells.push_back(c);
+    return s;
+}
+
+/// A candidate result: fewer inverted hexes first, then a higher minimum scaled Jacobian.
+struct State {
+    std::vector<double> x;
+    std::size_t inverted = 0;
+    double min_scaled_jacobian = -std::numeric_limits<double>::infinity();
+    double mean_scaled_jacobian = -std::numeric_limits<double>::infinity();
+};
+
+bool better(const State& a, const State& b) {
+    if (a.inverted != b.inverted) return a.inverted < b.inverted;
+    return a.min_scaled_jacobian > b.min_scaled_jacobian;
+}
+
+bool all_finite(const std::vector<double>& x) {
+    return std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); });
+}
+
+class Run {
+public:
+    Run(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options)
+        : mesh_(mesh), constraints_(constraints), options_(options), start_(Clock::now()) {}
+
+    Result<OptimizeSummary> execute(bool shape_phase) {
+        if (constraints_.roles().size() != mesh_.vertex_slots())
+            return Error{ErrorCode::invalid, "optimize: the constraints were made for a mesh with " + std::to_string(constraints_.roles().size()) +
+                                                 " vertex slots, this mesh has " + std::to_string(mesh_.vertex_slots())};
+        if (mesh_.cell_count() == 0) return Error{ErrorCode::invalid, "optimize: the mesh has no cells"};
+        for (Vertex v : mesh_.vertices()) {
+            const Vec3& p = mesh_.position(v);
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+                return Error{ErrorCode::invalid, "optimize: vertex " + std::to_string(v.idx()) + " has a non-finite coordinate"};
+        }
+        summary_.before = measure_hex_quality(mesh_);
+        for (Vertex v : mesh_.vertices()) {
+            switch (constraints_.role(v)) {
+            case VertexRole::free: ++summary_.free_vertices; break;
+            case VertexRole::surface: ++summary_.surface_vertices; break;
+            case VertexRole::curve: ++summary_.curve_vertices; break;
+            case VertexRole::fixed: ++summary_.fixed_vertices; break;
+            }
+        }
+        Selection sel = select(mesh_, constraints_, options_);
+        if (sel.movable.empty() || sel.term_cells.empty()) {
+            summary_.after = summary_.before;
+            summary_.termination = "nothing to do";
+            summary_.still_inverted = inverted_cells(mesh_);
+            summary_.total_seconds = seconds_since(start_);
+            return summary_;
+        }
+        summary_.optimized_cells = sel.term_cells.size();
+        HexObjective objective(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads);
+        objective_ = &objective;
+
+        State input = snapshot(objective.variables());
+        input_ = input;
+        best_ = input;
+        latest_ = input;
+        std::vector<double> x = input.x;
+        if (options_.smoothing_start) {
+            const auto t0 = Clock::now();
+            if (smoothing_start(objective, x) && options_.progress)
+                std::fprintf(stderr, "  start: Laplacian smoothing (%zu inverted, min scaled Jacobian %.4g)\n", best_.inverted, best_.min_scaled_jacobian);
+            summary_.untangle_seconds += seconds_since(t0);
+        }
+        const TermSettings shape_terms = shape_settings(options_.objective);
+        const TermKind shape_kind = shape_terms.kind;
+        opt_detail::EvaluationStats stats;
+        const double shape_before = objective.evaluate(x.data(), nullptr, shape_terms, &stats);
+        summary_.objective_before = stats.nonpositive == 0 ? shape_before : std::numeric_limits<double>::quiet_NaN();
+
+        std::string termination;
+        double eps = shape_eps;
+        if (stats.nonpositive > 0) {
+            const auto t0 = Clock::now();
+            termination = untangle_phase(objective, x, shape_kind, eps);
+            summary_.untangle_seconds = seconds_since(t0);
+        }
+        if (shape_phase && !out_of_time()) {
+            const auto t0 = Clock::now();
+            // A tangled result keeps the regularisation it reached; a valid one uses the barrier.
+            objective.evaluate(x.data(), nullptr, shape_terms, &stats);
+            TermSettings terms = shape_terms;
+            if (stats.nonpositive > 0) terms.eps = eps;
+            SolveSettings s = settings("shape", terms, options_.max_iterations);
+            s.function_tolerance = options_.function_tolerance;
+            SolveOutcome o = solve(objective, x, s);
+            summary_.iterations += o.iterations;
+            consider(x);
+            termination = o.termination;
+            // Polish: the inverse scaled Jacobian to the power 1.5 over the whole mesh (kept if the
+            // minimum does not drop), then a spot pass on the worst 1 % of the hexes with its
+            // square (weighing the worst corners more; kept if it lifts the minimum at a cost of
+            // at most 0.1 % of the mean).
+            if (options_.polish_iterations > 0 && options_.objective != ShapeObjective::scaled_jacobian && stats.nonpositive == 0) {
+                if (!out_of_time()) polish(objective, x);
+                if (!out_of_time()) spot_polish(objective, x);
+            }
+            summary_.shape_seconds = seconds_since(t0);
+        } else if (termination.empty()) {
+            termination = "nothing to do";
+        }
+        if (out_of_time() && termination != "converged") termination = "time limit";
+        const State& final_state = result();
+        if (final_state.x == input.x && x != input.x) termination = "kept input";
+        objective.write_back(final_state.x, mesh_);
+        const double shape_after = objective.evaluate(final_state.x.data(), nullptr, shape_terms, &stats);
+        summary_.objective_after = stats.nonpositive == 0 ? shape_after : std::numeric_limits<double>::quiet_NaN();
+        summary_.after = measure_hex_quality(mesh_);
+        summary_.still_inverted = inverted_cells(mesh_);
+        summary_.termination = termination;
+        summary_.total_seconds = seconds_since(start_);
+        return summary_;
+    }
+
+private:
+    static constexpr double shape_eps = 1e-9;
+
+    static TermSettings shape_settings(ShapeObjective objective) {
+        switch (objective) {
+        case ShapeObjective::condition: return {TermKind::condition, shape_eps, 0.0};
+        case ShapeObjective::scaled_jacobian: return {TermKind::inverse_scaled_jacobian, shape_eps, 0.0};
+        case ShapeObjective::mean_ratio: break;
+        }
+        return {TermKind::mean_ratio, shape_eps, 0.0};
+    }
+
+    bool out_of_time() const { return options_.time_limit_seconds > 0.0 && seconds_since(start_) >= options_.time_limit_seconds; }
+    double remaining() const {
+        if (options_.time_limit_seconds <= 0.0) return 0.0;
+        return std::max(1e-3, options_.time_limit_seconds - seconds_since(start_));
+    }
+
+    SolveSettings settings(const std::string& phase, TermSettings terms, int iterations) const {
+        SolveSettings s;
+        s.terms = terms;
+        s.max_iterations = iterations;
+        s.time_limit_seconds = remaining();
+        s.threads = options_.threads;
+        s.progress = options_.progress;
+        s.phase = phase;
+        s.conjugate_gradients = options_.linear_solver == TrustRegionLinearSolver::conjugate_gradients;
+        return s;
+    }
+
+    SolveOutcome solve(const HexObjective& objective, std::vector<double>& x, const SolveSettings& s) const {
+        return options_.solver == SolverKind::trust_region ? opt_detail::solve_trust_region(objective, constraints_, x, s)
+                                                            : opt_detail::solve_lbfgs(objective, constraints_, x, s);
+    }
+
+    State snapshot(const std::vector<double>& x) const {
+        State s;
+        s.x = x;
+        if (!all_finite(x)) {
+            s.inverted = std::numeric_limits<std::size_t>::max();
+            return s;
+        }
+        HexMesh& m = mesh_;
+        objective_->write_back(x, m);
+        const HexQualityMeasures q = measure_hex_quality(m, objective_->cells());
+        s.inverted = q.inverted;
+        s.min_scaled_jacobian = q.min_scaled_jacobian;
+        s.mean_scaled_jacobian = q.mean_scaled_jacobian;
+        return s;
+    }
+
+    void polish(const HexObjective& objective, std::vector<double>& x) {
+        const State shaped = snapshot(x);
+        std::vector<double> polished = x;
+        TermSettings terms = shape_settings(ShapeObjective::scaled_jacobian);
+        terms.power = 1.5;
+        SolveSettings s = settings("polish", terms, options_.polish_iterations);
+        s.function_tolerance = options_.function_tolerance;
+        summary_.iterations += solve(objective, polished, s).iterations;
+        const State p = snapshot(polished);
+        if (p.inverted <= shaped.inverted && p.min_scaled_jacobian >= shaped.min_scaled_jacobian) {
+            x = std::move(polished);
+            consider(x);
+        }
+    }
+
+    void spot_polish(const HexObjective& objective, std::vector<double>& x) {
+        const State before = snapshot(x);  // also leaves x in the mesh
+        // The worst 1 % of the hexes (and one ring around them).
+        std::vector<double> sj;
+        sj.reserve(objective.cells().size());
+        for (Cell c : objective.cells()) sj.push_back(hex_scaled_jacobian(mesh_.cell_points(c)));
+        const std::size_t k = sj.size() / 100;
+        std::nth_element(sj.begin(), sj.begin() + static_cast<std::ptrdiff_t>(k), sj.end());
+        OptimizeOptions local = options_;
+        local.local_threshold = std::max(sj[k], before.min_scaled_jacobian + 1e-3);
+        local.rings = 1;
+        const VertexConstraints held = held_constraints(objective);
+        Selection sel = select(mesh_, held, local);
+        if (sel.movable.empty()) return;
+        HexObjective spot(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads);
+        std::vector<double> y = spot.variables();
+        TermSettings terms = shape_settings(ShapeObjective::scaled_jacobian);
+        terms.power = 2.0;
+        SolveSettings s = settings("spot polish", terms, options_.polish_iterations);
+        s.function_tolerance = options_.function_tolerance;
+        summary_.iterations += solve(spot, y, s).iterations;
+        if (!all_finite(y)) {
+            objective.write_back(x, mesh_);
+            return;
+        }
+        spot.write_back(y, mesh_);
+        std::vector<double> candidate = objective.variables_of(mesh_);
+        const State p = snapshot(candidate);
+        // Kept when it lifts the minimum at a cost of at most 0.1 % of the mean.
+        if (p.inverted <= before.inverted && p.min_scaled_jacobian > before.min_scaled_jacobian &&
+            p.mean_scaled_jacobian >= before.mean_scaled_jacobian * (1.0 - 1e-3)) {
+            x = std::move(candidate);
+            consider(x);
+        } else {
+            objective.write_back(x, mesh_);
+        }
+    }
+
+    /// The constraints with every vertex the objective does not move held fixed.
+    VertexConstraints held_constraints(const HexObjective& objective) const {
+        VertexConstraints held = constraints_;
+        std::vector<char> movable(mesh_.vertex_slots(), 0);
+        for (Vertex v : objective.movable()) movable[static_cast<std::size_t>(v.idx())] = 1;
+        for (Vertex v : mesh_.vertices())
+            if (!movable[static_cast<std::size_t>(v.idx())] && held.role(v) != VertexRole::fixed) held.set_role(v, VertexRole::fixed);
+        return held;
+    }
+
+    /// Smooths the movable vertices (all others held) and makes the result the start when it
+    /// beats the input. Returns whether it did.
+    bool smoothing_start(const HexObjective& objective, std::vector<double>& x) {
+        const VertexConstraints held = held_constraints(objective);
+        SmoothOptions so;
+        so.method = SmoothMethod::laplacian;
+        so.max_iterations = 50;
+        so.tolerance = 1e-3;
+        so.relaxation = 0.8;
+        auto r = smooth(mesh_, held, so);
+        std::vector<double> smoothed = objective.variables_of(mesh_);
+        objective.write_back(x, mesh_);
+        if (!r) return false;
+        State s = snapshot(smoothed);
+        if (!better(s, best_)) return false;
+        best_ = s;
+        latest_ = s;
+        x = std::move(smoothed);
+        return true;
+    }
+
+    /// Records a phase's result. The run ends on the last result that has the fewest inverted
+    /// hexes seen and is no worse than the input (the objective decides among those, not the
+    /// minimum alone); if there is none, on the best state seen.
+    void consider(const std::vector<double>& x) {
+        State s = snapshot(x);
+        const bool fewest = s.inverted <= best_.inverted;
+        const bool not_worse = !better(input_, s);
+        if (fewest && not_worse) latest_ = s;
+        if (better(s, best_)) best_ = std::move(s);
+    }
+
+    const State& result() const { return latest_.inverted <= best_.inverted && !latest_.x.empty() ? latest_ : best_; }
+
+    /// Garanzha et al.'s schedule: solve with eps, then shrink eps by how much the energy fell,
+    /// until every term determinant is positive. Returns the termination words.
+    std::string untangle_phase(const HexObjective& objective, std::vector<double>& x, TermKind shape_kind, double& eps) {
+        // The scaled-Jacobian term ignores edge lengths, so it cannot stop edges collapsing while
+        // eps is large: untangle with the mean ratio then.
+        if (shape_kind == TermKind::inverse_scaled_jacobian) shape_kind = TermKind::mean_ratio;
+        opt_detail::EvaluationStats stats;
+        const bool knupp = options_.untangle_objective == UntangleObjective::knupp;
+        const TermKind kind = knupp ? TermKind::knupp : shape_kind;
+        const double beta = 0.05;  // a twentieth of a cube corner's determinant at the mean edge length
+        objective.evaluate(x.data(), nullptr, {kind, 0.0, beta}, &stats);
+        eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(stats.min_det, 0.0), 2));
+        std::string termination = "iteration limit";
+        for (int round = 0; round < options_.max_untangle_rounds; ++round) {
+            if (out_of_time()) return "time limit";
+            const TermSettings terms{kind, eps, beta};
+            const double before = objective.evaluate(x.data(), nullptr, terms);
+            SolveSettings s = settings("untangle", terms, knupp ? 200 : 50);
+            s.function_tolerance = 1e-6;
+            SolveOutcome o = solve(objective, x, s);
+            summary_.iterations += o.iterations;
+            ++summary_.untangle_rounds;
+            if (!all_finite(x)) {
+                x = best_.x;
+                return "failed: non-finite positions";
+            }
+            const double after = objective.evaluate(x.data(), nullptr, terms, &stats);
+            consider(x);
+            if (options_.progress)
+                std::fprintf(stderr, "  untangle round %d: eps %.3g, min det %.3g, %zu terms not positive\n", round + 1, eps, stats.min_det, stats.nonpositive);
+            if (stats.nonpositive == 0 && stats.min_det > 0.0) return "converged";
+            if (knupp) continue;
+            const double sigma = std::max(1.0 - after / before, 0.1);
+            const double mu = (1.0 - sigma) * opt_detail::regularized_det(stats.min_det, eps);
+            eps = stats.min_det < mu ? 2.0 * std::sqrt(mu * (mu - stats.min_det)) : 1e-10;
+        }
+        return termination;
+    }
+
+    HexMesh& mesh_;
+    const VertexConstraints& constraints_;
+    const OptimizeOptions& options_;
+    Clock::time_point start_;
+    OptimizeSummary summary_;
+    const HexObjective* objective_ = nullptr;
+    State input_;
+    State best_;    // by fewest inverted, then highest minimum
+    State latest_;  // the last acceptable phase result
+};
+
+}  // namespace
+
+Result<OptimizeSummary> untangle(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options) {
+    return Run(mesh, constraints, options).execute(false);
+}
+
+Result<OptimizeSummary> optimize(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options) {
+    return Run(mesh, constraints, options).execute(true);
+}
+
+std::string OptimizeSummary::brief_report() const {
+    std::ostringstream out;
+    out.precision(4);
+    out << "hexes " << after.cells << " (" << optimized_cells << " optimised), vertices moved: " << free_vertices << " free, "
+        << surface_vertices << " on the surface, " << curve_vertices << " on curves; " << fixed_vertices << " fixed\n";
+    out << "inverted " << before.inverted << " -> " << after.inverted << ", min scaled Jacobian " << before.min_scaled_jacobian << " -> "
+        << after.min_scaled_jacobian << ", mean " << before.mean_scaled_jacobian << " -> " << after.mean_scaled_jacobian << "\n";
+    out << "max condition " << before.max_condition << " -> " << after.max_condition << ", mean " << before.mean_condition << " -> "
+        << after.mean_condition << "\n";
+    out << "untangle rounds " << untangle_rounds << ", iterations " << iterations << ", time " << untangle_seconds << " s untangle + "
+        << shape_seconds << " s shape = " << total_seconds << " s total; " << termination;
+    return out.str();
+}
+
+}  // namespace hexsheet

@@ -1,0 +1,71 @@
+// L-BFGS over one Ceres gradient problem: memory O(vertices), the objective evaluated in parallel
+// by HexObjective, constrained vertices through MovableVerticesManifold.
+#include <ceres/first_order_function.h>
+#include <ceres/gradient_problem.h>
+#include <ceres/gradient_problem_solver.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "progress_callback.h"
+#include "solvers.h"
+#include "tangent_spaces.h"
+
+namespace hexsheet::opt_detail {
+namespace {
+
+class ObjectiveFunction final : public ceres::FirstOrderFunction {
+public:
+    ObjectiveFunction(const HexObjective& objective, const TermSettings& settings) : objective_(objective), settings_(settings) {}
+    bool Evaluate(const double* x, double* cost, double* gradient) const override {
+        *cost = objective_.evaluate(x, gradient, settings_);
+        return std::isfinite(*cost);
+    }
+    int NumParameters() const override { return static_cast<int>(objective_.variable_count()); }
+
+private:
+    const HexObjective& objective_;
+    TermSettings settings_;
+};
+
+}  // namespace
+
+SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints& constraints, std::vector<double>& x,
+                         const SolveSettings& settings) {
+    SolveOutcome out;
+    if (x.empty()) {
+        out.termination = "converged";
+        return out;
+    }
+    auto function = new ObjectiveFunction(objective, settings.terms);
+    auto manifold = std::make_unique<MovableVerticesManifold>(constraints, objective.movable(), settings.threads);
+    // Ceres takes ownership of both. All-free problems skip the manifold (Ceres' Euclidean path).
+    std::unique_ptr<ceres::GradientProblem> problem;
+    if (manifold->euclidean()) problem = std::make_unique<ceres::GradientProblem>(function);
+    else problem = std::make_unique<ceres::GradientProblem>(function, manifold.release());
+
+    ceres::GradientProblemSolver::Options options;
+    options.line_search_direction_type = ceres::LBFGS;
+    // Rank 8 instead of Ceres' 20: 2 x 8 vectors of 3 doubles per vertex is most of the memory.
+    options.max_lbfgs_rank = 8;
+    options.max_num_iterations = settings.max_iterations;
+    options.function_tolerance = settings.function_tolerance;
+    options.gradient_tolerance = 1e-4 * settings.function_tolerance;
+    options.parameter_tolerance = 1e-12;
+    if (settings.time_limit_seconds > 0.0) options.max_solver_time_in_seconds = settings.time_limit_seconds;
+    ProgressCallback progress(settings.phase);
+    if (settings.progress) options.callbacks.push_back(&progress);
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(options, *problem, x.data(), &summary);
+    if (settings.progress) std::fprintf(stderr, "  %s: %s\n", settings.phase.c_str(), summary.message.c_str());
+    out.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+    out.initial_cost = summary.initial_cost;
+    out.final_cost = summary.final_cost;
+    out.termination = termination_words(summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS,
+                                        summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE,
+                                        summary.message);
+    return out;
+}
+
+}  // namespace hexsheet::opt_detail
