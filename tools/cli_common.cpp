@@ -1,6 +1,8 @@
 #include "cli_common.h"
 
+#include <cerrno>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 
 namespace hexsheet::cli {
@@ -56,6 +58,29 @@ void print_json(const nlohmann::json& value) { std::cout << value.dump(2) << std
 nlohmann::json json_number(double value) {
     if (!std::isfinite(value)) return nullptr;
     return value;
+}
+
+std::vector<std::int32_t> read_index_list(const std::string& path, std::size_t count, const std::string& what) {
+    std::ifstream in(path);
+    if (!in) throw Failure{exit_bad_input, path + ": cannot open"};
+    std::vector<std::int32_t> indices;
+    std::string line;
+    for (std::size_t number = 1; std::getline(in, line); ++number) {
+        std::size_t start = line.find_first_not_of(" \t\r");
+        if (start == std::string::npos || line[start] == '#') continue;
+        char* end = nullptr;
+        errno = 0;
+        long long value = std::strtoll(line.c_str() + start, &end, 10);
+        std::string rest(end);
+        if (end == line.c_str() + start || errno == ERANGE || rest.find_first_not_of(" \t\r") != std::string::npos)
+            throw Failure{exit_bad_input, path + ": line " + std::to_string(number) + ": expected one " + what + " index, found '" + line + "'"};
+        if (value < 0 || static_cast<unsigned long long>(value) >= count)
+            throw Failure{exit_bad_input, path + ": line " + std::to_string(number) + ": " + what + " " + std::to_string(value) +
+                                              " is out of range (the mesh has " + std::to_string(count) + ")"};
+        indices.push_back(static_cast<std::int32_t>(value));
+    }
+    if (indices.empty()) throw Failure{exit_bad_input, path + ": lists no " + what + " index"};
+    return indices;
 }
 
 }  // namespace hexsheet::cli

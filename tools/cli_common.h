@@ -7,7 +7,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "hexsheet/hex/io/formats.h"
 #include "hexsheet/hex/io/mesh_conversion.h"
@@ -43,6 +45,11 @@ void save_volume(const std::string& path, const VolumeData& data, const WriteOpt
 /// Adds --binary and --vtk-version to a subcommand that writes meshes.
 void add_write_options(CLI::App& command, WriteOptions& options);
 
+/// Reads a file of indices, one per line (blank lines and # comments allowed), each in
+/// [0, count). Errors name the file, the line and the problem (Failure{exit_bad_input}); an empty
+/// list is an error. `what` names the entity ("cell", "vertex") in messages.
+std::vector<std::int32_t> read_index_list(const std::string& path, std::size_t count, const std::string& what);
+
 /// Prints JSON to stdout, with a newline.
 void print_json(const nlohmann::json& value);
 
@@ -70,5 +77,8 @@ void register_pillow(CLI::App& app);
 void register_extract_sheet(CLI::App& app);
 void register_collapse_chord(CLI::App& app);
 void register_doublets(CLI::App& app);
+void register_untangle(CLI::App& app);
+void register_optimize(CLI::App& app);
+void register_smooth(CLI::App& app);
 
 }  // namespace hexsheet::cli

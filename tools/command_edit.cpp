@@ -35,24 +35,8 @@ void finish(const HexMesh& mesh, const std::string& output, const WriteOptions& 
 }
 
 std::vector<Cell> read_cell_list(const std::string& path, const HexMesh& mesh) {
-    std::ifstream in(path);
-    if (!in) throw Failure{exit_bad_input, path + ": cannot open"};
     std::vector<Cell> cells;
-    std::string line;
-    for (std::size_t number = 1; std::getline(in, line); ++number) {
-        std::size_t start = line.find_first_not_of(" \t\r");
-        if (start == std::string::npos || line[start] == '#') continue;
-        char* end = nullptr;
-        long long value = std::strtoll(line.c_str() + start, &end, 10);
-        std::string rest(end);
-        if (end == line.c_str() + start || rest.find_first_not_of(" \t\r") != std::string::npos)
-            throw Failure{exit_bad_input, path + ": line " + std::to_string(number) + ": expected one cell index, found '" + line + "'"};
-        if (value < 0 || static_cast<std::size_t>(value) >= mesh.cell_count())
-            throw Failure{exit_bad_input, path + ": line " + std::to_string(number) + ": cell " + std::to_string(value) + " is out of range (the mesh has " +
-                                              std::to_string(mesh.cell_count()) + " cells)"};
-        cells.push_back(Cell(static_cast<std::int32_t>(value)));
-    }
-    if (cells.empty()) throw Failure{exit_bad_input, path + ": lists no cells"};
+    for (std::int32_t i : read_index_list(path, mesh.cell_count(), "cell")) cells.push_back(Cell(i));
     return cells;
 }
 

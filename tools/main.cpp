@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
     register_extract_sheet(app);
     register_collapse_chord(app);
     register_doublets(app);
+    register_untangle(app);
+    register_optimize(app);
+    register_smooth(app);
     CLI::App* help = app.add_subcommand("help", "Show this help");
     help->callback([&app]() { std::cout << app.help(); });
     try {

@@ -138,9 +138,12 @@ public:
         best_ = input;
         latest_ = input;
         std::vector<double> x = input.x;
-        if (options_.smoothing_start) {
+        // Untangling alone leaves an untangled input as it is; optimising may start anywhere.
+        bool smoothed = false;
+        if (options_.smoothing_start && (shape_phase || input.inverted > 0)) {
             const auto t0 = Clock::now();
-            if (smoothing_start(objective, x) && options_.progress)
+            smoothed = smoothing_start(objective, x);
+            if (smoothed && options_.progress)
                 std::fprintf(stderr, "  start: Laplacian smoothing (%zu inverted, min scaled Jacobian %.4g)\n", best_.inverted, best_.min_scaled_jacobian);
             summary_.untangle_seconds += seconds_since(t0);
         }
@@ -179,7 +182,7 @@ public:
             }
             summary_.shape_seconds = seconds_since(t0);
         } else if (termination.empty()) {
-            termination = "nothing to do";
+            termination = smoothed && best_.inverted == 0 ? "converged" : "nothing to do";
         }
         if (out_of_time() && termination != "converged") termination = "time limit";
         const State& final_state = result();

@@ -104,15 +104,23 @@ struct OptimizeSummary {
 };
 
 /// Untangles: moves the vertices the constraints allow until no hex has a non-positive Jacobian,
-/// or the schedule runs out. Never makes the mesh worse: the state with the fewest inverted hexes
-/// (then the higher minimum scaled Jacobian) is kept. The result never holds NaN.
+/// or the schedule runs out. A mesh with no inverted hex is left as it is ("nothing to do").
+/// Never makes the mesh worse: the state with the fewest inverted hexes (then the higher minimum
+/// scaled Jacobian) is kept. The result never holds NaN.
 /// Errors (ErrorCode::invalid): constraints built for another mesh (sizes differ), a mesh with no
 /// cells. A mesh that cannot be fully untangled is not an error: see summary.still_inverted.
 Result<OptimizeSummary> untangle(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
 
-/// Untangles when needed, then minimises the shape objective. The result has no more inverted
-/// hexes than the input and, among states with that count, the best minimum scaled Jacobian seen
-/// by the end of each phase (so never a lower one than the input's).
+/// Untangles when needed, then minimises the shape objective, then polishes (see
+/// OptimizeOptions::polish_iterations). Phases in order: an optional Laplacian start (kept when it
+/// beats the input), the untangling schedule (only if a term determinant is not positive), the
+/// shape objective, the whole-mesh polish with the inverse scaled Jacobian to the power 1.5 (kept
+/// if the minimum scaled Jacobian does not drop) and a spot polish of the worst 1 % of the hexes
+/// with its square (kept if it lifts the minimum at a cost of at most 0.1 % of the mean).
+/// The result is the last phase result that has the fewest inverted hexes seen and is no worse
+/// than the input (fewer inverted hexes, or as many and a minimum scaled Jacobian at least the
+/// input's); if no phase gives one, the best state seen. So it is never worse than the input and
+/// never holds NaN. Cost: O(iterations x cells), memory O(vertices) with L-BFGS.
 Result<OptimizeSummary> optimize(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
 
 }  // namespace hexsheet
