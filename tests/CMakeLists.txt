@@ -40,7 +40,11 @@ gtest_discover_tests(sheet_tests DISCOVERY_TIMEOUT 60)
 file(GLOB HEXSHEET_OPT_TESTS CONFIGURE_DEPENDS opt/*_test.cpp opt/regression_*.cpp)
 add_executable(opt_tests ${HEXSHEET_OPT_TESTS})
 target_link_libraries(opt_tests PRIVATE hexsheet::opt hexsheet::sheet GTest::gtest_main hexsheet_warnings)
-target_include_directories(opt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# hex_terms_test.cpp checks the private per-term gradients (libopt/src/hex_terms.h) against
+# Ceres' AutoDiff (ceres::Jet).
+find_package(Ceres 2.1 REQUIRED)
+target_link_libraries(opt_tests PRIVATE Ceres::ceres)
+target_include_directories(opt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/libopt/src)
 target_compile_definitions(opt_tests PRIVATE HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(opt_tests DISCOVERY_TIMEOUT 60)
