@@ -12,9 +12,11 @@ target_compile_definitions(hex_tests PRIVATE
   HEXSHEET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hex_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXSHEET_CLI=$<TARGET_FILE:hexsheet>")
 
-# End-to-end tests of the hexsheet command.
+# End-to-end tests of the hexsheet command, run through popen: they judge the command from outside,
+# so tools_tests links none of the hexsheet libraries (shared helpers: tools/cli_test_support.h).
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(tools_tests tools/hexsheet_cli_test.cpp)
+file(GLOB HEXSHEET_TOOLS_TESTS CONFIGURE_DEPENDS tools/*_test.cpp)
+add_executable(tools_tests ${HEXSHEET_TOOLS_TESTS})
 target_link_libraries(tools_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hexsheet_warnings)
 target_compile_definitions(tools_tests PRIVATE
   HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -6,81 +6,21 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_test_support.h"
+
 namespace {
 
-struct CommandResult {
-    int status = -1;
-    std::string out;
-};
-
-std::string cli() {
-    const char* path = std::getenv("HEXSHEET_CLI");
-    return path ? path : HEXSHEET_BINARY_DIR "/tools/hexsheet";
-}
-
-/// Runs the command with arguments (stderr discarded); returns exit status and stdout.
-CommandResult run(const std::string& arguments) {
-    CommandResult r;
-    std::string command = cli() + " -q " + arguments + " 2>/dev/null";
-    FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return r;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
-    int status = pclose(pipe);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
-std::filesystem::path temp_dir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    auto dir = std::filesystem::temp_directory_path() / "hexsheet_cli_tests" / (std::string(info->test_suite_name()) + "." + info->name());
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-    std::vector<std::string> out;
-    std::stringstream s(line);
-    std::string item;
-    while (std::getline(s, item, sep)) out.push_back(item);
-    return out;
-}
-
-struct Table {
-    std::vector<std::string> header;
-    std::vector<std::vector<std::string>> rows;
-    int column(const std::string& name) const {
-        for (std::size_t i = 0; i < header.size(); ++i) if (header[i] == name) return static_cast<int>(i);
-        return -1;
-    }
-};
-
-Table read_csv(const std::filesystem::path& path) {
-    Table t;
-    std::ifstream in(path);
-    std::string line;
-    if (std::getline(in, line)) t.header = split(line);
-    while (std::getline(in, line)) if (!line.empty()) t.rows.push_back(split(line));
-    return t;
-}
-
-double number(const std::string& s) {
-    if (s == "nan") return std::nan("");
-    return std::strtod(s.c_str(), nullptr);
-}
+using namespace hexsheet_cli_test;
 
 TEST(HexsheetCli, HelpAndBadUsage) {
     EXPECT_EQ(run("--help").status, 0);
-    for (const char* sub : {"info", "check", "quality", "convert", "grid", "sheets", "chords", "pillow", "extract-sheet", "collapse-chord", "doublets", "help"}) {
+    for (const char* sub : {"info", "check", "quality", "convert", "grid", "sheets", "chords", "pillow", "extract-sheet",
+                            "collapse-chord", "doublets", "untangle", "optimize", "smooth", "help"}) {
         CommandResult r = run(std::string(sub) + " --help");
         EXPECT_EQ(r.status, 0) << sub;
         EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
