@@ -4,9 +4,12 @@
 // boundary sliding on a triangulated sphere. Prints a Markdown table; times are medians of
 // --repeat runs, each on a fresh copy of the case.
 //
-//   opt_bench [--repeat K] [--only NAME] [--threads T] [--quick]
+//   opt_bench [--repeat K] [--only CASE] [--config KEYS] [--threads T] [--quick]
+// --config none times nothing (the peak memory of building the cases, for /usr/bin/time -v).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -69,15 +72,16 @@ std::string cell(const Outcome& o) {
 int main(int argc, char** argv) {
     int repeat = 3;
     int threads = 0;
-    std::string only;
+    std::string only, only_config;
     bool quick = false;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--repeat") && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
+        else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) only_config = argv[++i];
         else if (!std::strcmp(argv[i], "--quick")) quick = true;
         else {
-            std::fprintf(stderr, "usage: opt_bench [--repeat K] [--threads T] [--only NAME] [--quick]\n");
+            std::fprintf(stderr, "usage: opt_bench [--repeat K] [--threads T] [--only CASE] [--config untangle,lbfgs,cholesky,cgnr,laplace,smart,sliding] [--quick]\n");
             return 2;
         }
     }
@@ -97,65 +101,85 @@ int main(int argc, char** argv) {
         return 1;
     }
 
-    std::printf("| mesh | hexes | inverted | untangle | optimize L-BFGS | optimize trust region | Laplace | smart Laplace | L-BFGS, sliding on the sphere |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
+    // Configurations (columns). The trust-region solvers build one residual block per term and
+    // run out of time or memory on the big cases: they are run up to a size.
+    struct Config {
+        std::string key, title;
+        std::size_t max_hexes;
+        std::function<std::string(HexMesh&)> run;
+    };
+    OptimizeOptions lbfgs;
+    lbfgs.threads = threads;
+    OptimizeOptions cholesky = lbfgs;
+    cholesky.solver = SolverKind::trust_region;
+    OptimizeOptions cgnr = cholesky;
+    cgnr.linear_solver = TrustRegionLinearSolver::conjugate_gradients;
+    auto fixed = [](auto body) {
+        return [body](HexMesh& mesh) -> std::string {
+            auto constraints = make_constraints(mesh, {});
+            if (!constraints) return constraints.error().message;
+            return body(mesh, *constraints);
+        };
+    };
+    auto optimizer = [&](const OptimizeOptions& o, bool shape) {
+        return fixed([o, shape](HexMesh& m, const VertexConstraints& k) {
+            auto r = shape ? optimize(m, k, o) : untangle(m, k, o);
+            return r ? r->termination : r.error().message;
+        });
+    };
+    auto smoother = [&](SmoothMethod method) {
+        return fixed([method](HexMesh& m, const VertexConstraints& k) {
+            SmoothOptions so;
+            so.method = method;
+            auto r = smooth(m, k, so);
+            return r ? r->termination : r.error().message;
+        });
+    };
+    const TriangleSurface* sphere_surface = &*sphere;
+    std::vector<Config> configs = {
+        {"untangle", "untangle (L-BFGS)", SIZE_MAX, optimizer(lbfgs, false)},
+        {"lbfgs", "optimize, L-BFGS", SIZE_MAX, optimizer(lbfgs, true)},
+        {"cholesky", "optimize, trust region + sparse Cholesky", 3000, optimizer(cholesky, true)},
+        {"cgnr", "optimize, trust region + CGNR", 30000, optimizer(cgnr, true)},
+        {"laplace", "Laplace", SIZE_MAX, smoother(SmoothMethod::laplacian)},
+        {"smart", "smart Laplace", SIZE_MAX, smoother(SmoothMethod::smart_laplacian)},
+        {"sliding", "optimize, L-BFGS, boundary sliding on the sphere", SIZE_MAX,
+         [&, sphere_surface](HexMesh& m) -> std::string {
+             ConstraintOptions co;
+             co.boundary = BoundaryMode::surface;
+             co.surface = sphere_surface;
+             co.feature_angle_degrees = 0.0;
+             auto k = make_constraints(m, co);
+             if (!k) return k.error().message;
+             auto r = optimize(m, *k, lbfgs);
+             return r ? r->termination : r.error().message;
+         }},
+    };
+    if (!only_config.empty())
+        configs.erase(std::remove_if(configs.begin(), configs.end(), [&](const Config& c) { return only_config.find(c.key) == std::string::npos; }),
+                      configs.end());
+
+    std::printf("| mesh | hexes | inverted |");
+    for (const Config& k : configs) std::printf(" %s |", k.title.c_str());
+    std::printf("\n|---|---|---|");
+    for (std::size_t i = 0; i < configs.size(); ++i) std::printf("---|");
+    std::printf("\n");
     for (const Case& c : cases) {
         if (!only.empty() && c.name.find(only) == std::string::npos) continue;
-        HexMesh probe = c.make();
-        const HexQualityMeasures input = measure_hex_quality(probe);
-        auto fixed_run = [&](auto&& body) {
-            return [&, body](HexMesh& mesh) -> std::string {
-                auto constraints = make_constraints(mesh, {});
-                if (!constraints) return constraints.error().message;
-                return body(mesh, *constraints);
-            };
-        };
-        OptimizeOptions lbfgs;
-        lbfgs.threads = threads;
-        OptimizeOptions trust = lbfgs;
-        trust.solver = SolverKind::trust_region;
-        const Outcome u = timed(c, repeat, fixed_run([&](HexMesh& m, const VertexConstraints& k) {
-            auto r = untangle(m, k, lbfgs);
-            return r ? r->termination : r.error().message;
-        }));
-        const Outcome l = timed(c, repeat, fixed_run([&](HexMesh& m, const VertexConstraints& k) {
-            auto r = optimize(m, k, lbfgs);
-            return r ? r->termination : r.error().message;
-        }));
-        const Outcome t = timed(c, c.make().cell_count() > 30000 ? 1 : repeat, fixed_run([&](HexMesh& m, const VertexConstraints& k) {
-            auto r = optimize(m, k, trust);
-            return r ? r->termination : r.error().message;
-        }));
-        SmoothOptions laplace;
-        laplace.method = SmoothMethod::laplacian;
-        const Outcome p = timed(c, repeat, fixed_run([&](HexMesh& m, const VertexConstraints& k) {
-            auto r = smooth(m, k, laplace);
-            return r ? r->termination : r.error().message;
-        }));
-        SmoothOptions smart;
-        smart.method = SmoothMethod::smart_laplacian;
-        const Outcome s = timed(c, repeat, fixed_run([&](HexMesh& m, const VertexConstraints& k) {
-            auto r = smooth(m, k, smart);
-            return r ? r->termination : r.error().message;
-        }));
-        std::string sliding = "—";
-        if (c.sphere) {
-            const Outcome g = timed(c, repeat, [&](HexMesh& m) -> std::string {
-                ConstraintOptions co;
-                co.boundary = BoundaryMode::surface;
-                co.surface = &*sphere;
-                co.feature_angle_degrees = 0.0;
-                auto k = make_constraints(m, co);
-                if (!k) return k.error().message;
-                auto r = optimize(m, *k, lbfgs);
-                return r ? r->termination : r.error().message;
-            });
-            sliding = cell(g);
+        const HexQualityMeasures input = measure_hex_quality(c.make());
+        std::printf("| %s | %zu | %zu |", c.name.c_str(), input.cells, input.inverted);
+        for (const Config& k : configs) {
+            std::string text = "—";
+            if ((k.key != "sliding" || c.sphere) && input.cells <= k.max_hexes) {
+                const Outcome o = timed(c, input.cells > 30000 ? 1 : repeat, k.run);
+                text = cell(o);
+                std::fprintf(stderr, "%s / %s: %s, %s\n", c.name.c_str(), k.key.c_str(), text.c_str(), o.note.c_str());
+            }
+            std::printf(" %s |", text.c_str());
+            std::fflush(stdout);
         }
-        std::printf("| %s | %zu | %zu | %s | %s | %s | %s | %s | %s |\n", c.name.c_str(), input.cells, input.inverted, cell(u).c_str(),
-                    cell(l).c_str(), cell(t).c_str(), cell(p).c_str(), cell(s).c_str(), sliding.c_str());
+        std::printf("\n");
         std::fflush(stdout);
-        std::fprintf(stderr, "%s: untangle %s; L-BFGS %s; trust region %s\n", c.name.c_str(), u.note.c_str(), l.note.c_str(), t.note.c_str());
     }
     return 0;
 }

@@ -61,7 +61,7 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
 std::vector<double> HexObjective::variables() const {
     std::vector<double> x(variable_count());
     for (std::size_t i = 0; i < movable_.size(); ++i) {
-        const Vec3& p = positions_[static_cast<std::size_t>(movable_[i].idx())];
+        const Vec3 p = positions_[static_cast<std::size_t>(movable_[i].idx())] / length_scale_;
         x[3 * i] = p.x;
         x[3 * i + 1] = p.y;
         x[3 * i + 2] = p.z;
@@ -72,7 +72,7 @@ std::vector<double> HexObjective::variables() const {
 std::vector<double> HexObjective::variables_of(const HexMesh& mesh) const {
     std::vector<double> x(variable_count());
     for (std::size_t i = 0; i < movable_.size(); ++i) {
-        const Vec3& p = mesh.position(movable_[i]);
+        const Vec3 p = mesh.position(movable_[i]) / length_scale_;
         x[3 * i] = p.x;
         x[3 * i + 1] = p.y;
         x[3 * i + 2] = p.z;
@@ -82,7 +82,7 @@ std::vector<double> HexObjective::variables_of(const HexMesh& mesh) const {
 
 void HexObjective::write_back(const std::vector<double>& x, HexMesh& mesh) const {
     for (std::size_t i = 0; i < movable_.size(); ++i) {
-        const Vec3 p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+        const Vec3 p = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} * length_scale_;
         mesh.set_position(movable_[i], p);
         positions_[static_cast<std::size_t>(movable_[i].idx())] = p;
     }
@@ -94,7 +94,7 @@ const double* HexObjective::target_inverse(std::size_t cell_index) const {
 
 double HexObjective::evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats) const {
     for (std::size_t i = 0; i < movable_.size(); ++i)
-        positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+        positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} * length_scale_;
     const std::size_t n = variable_count();
     const double inv_scale = 1.0 / length_scale_;
     for (Accumulator& a : locals_) {
@@ -116,12 +116,29 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                 double a[3][3];
                 term_columns(p, t, a);
                 double b[3][3];
-                if (w_inv) apply_target(a, w_inv, b);
+                double m[9];
+                if (w_inv) {
+                    term_target_inverse(t, w_inv, m);
+                    apply_target(a, m, b);
+                }
                 else std::copy(&a[0][0], &a[0][0] + 9, &b[0][0]);
                 TermGradient tg = term_gradient(settings.kind, b, settings.eps, settings.beta);
                 if (settings.power != 1.0 && settings.kind != TermKind::knupp) {
-                    const double scale = settings.power * std::pow(tg.value, settings.power - 1.0);
-                    tg.value = std::pow(tg.value, settings.power);
+                    // f^p and p f^(p-1), without pow() for the powers the driver uses.
+                    const double f = tg.value;
+                    double fp, scale;
+                    if (settings.power == 2.0) {
+                        fp = f * f;
+                        scale = 2.0 * f;
+                    } else if (settings.power == 1.5) {
+                        const double root = std::sqrt(f);
+                        fp = f * root;
+                        scale = 1.5 * root;
+                    } else {
+                        fp = std::pow(f, settings.power);
+                        scale = f > 0.0 ? settings.power * fp / f : 0.0;
+                    }
+                    tg.value = fp;
                     for (auto& row : tg.grad)
                         for (double& v : row) v *= scale;
                 }
@@ -130,9 +147,10 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                 if (tg.det <= 0.0) ++acc.nonpositive;
                 if (gradient) {
                     double ga[3][3];
-                    if (w_inv) pull_back_target(tg.grad, w_inv, ga);
+                    if (w_inv) pull_back_target(tg.grad, m, ga);
                     else std::copy(&tg.grad[0][0], &tg.grad[0][0] + 9, &ga[0][0]);
-                    scatter_term_gradient(t, ga, inv_scale, g);
+                    // Variables are in units of the length scale, like p: no chain factor.
+                    scatter_term_gradient(t, ga, 1.0, g);
                 }
             }
             if (gradient) {

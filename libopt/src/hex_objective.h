@@ -46,7 +46,8 @@ public:
     double length_scale() const { return length_scale_; }
     std::size_t term_count() const { return cells_.size() * terms_per_hex; }
 
-    /// The current positions of the movable vertices, as variables.
+    /// The current positions of the movable vertices, as variables: coordinates divided by the
+    /// length scale, so the solvers see the same numbers whatever the mesh's units.
     std::vector<double> variables() const;
     /// The movable vertices' positions in `mesh` (which has the same slots), as variables.
     std::vector<double> variables_of(const HexMesh& mesh) const;

@@ -46,11 +46,32 @@ inline void term_columns(const Points& p, int t, T (&a)[3][3]) {
         }
 }
 
-/// chi(d, eps) = (d + sqrt(d^2 + eps^2)) / 2.
+/// The same for plain points, written out (the L-BFGS evaluation's hot loop).
+inline void term_columns(const std::array<Vec3, 8>& p, int t, double (&a)[3][3]) {
+    auto set = [&](int j, const Vec3& v) {
+        a[j][0] = v.x;
+        a[j][1] = v.y;
+        a[j][2] = v.z;
+    };
+    if (t < 8) {
+        const auto& nb = hex_tables::corner_neighbors[static_cast<std::size_t>(t)];
+        const Vec3& o = p[static_cast<std::size_t>(t)];
+        for (int j = 0; j < 3; ++j) set(j, p[static_cast<std::size_t>(nb[static_cast<std::size_t>(j)])] - o);
+        return;
+    }
+    set(0, ((p[1] - p[0]) + (p[2] - p[3]) + (p[5] - p[4]) + (p[6] - p[7])) * 0.25);
+    set(1, ((p[3] - p[0]) + (p[2] - p[1]) + (p[7] - p[4]) + (p[6] - p[5])) * 0.25);
+    set(2, ((p[4] - p[0]) + (p[5] - p[1]) + (p[6] - p[2]) + (p[7] - p[3])) * 0.25);
+}
+
+/// chi(d, eps) = (d + sqrt(d^2 + eps^2)) / 2, written as eps^2 / (2 (sqrt(d^2 + eps^2) - d)) for
+/// negative d, where the first form cancels to 0 (and the terms would be infinite).
 template <typename T>
 inline T regularized_det(const T& d, double eps) {
     using std::sqrt;
-    return (d + sqrt(d * d + T(eps * eps))) * T(0.5);
+    const T root = sqrt(d * d + T(eps * eps));
+    if (d >= T(0.0)) return (d + root) * T(0.5);
+    return T(eps * eps) / (T(2.0) * (root - d));
 }
 
 /// The value of one term for the (already target-mapped, scale-normalised) columns b.
@@ -125,7 +146,7 @@ inline TermGradient term_gradient(TermKind kind, const double (&b)[3][3], double
     for (int j = 0; j < 3; ++j)
         for (int r = 0; r < 3; ++r) norm2 += b[j][r] * b[j][r];
     const double root = std::sqrt(d * d + eps * eps);
-    const double chi = (d + root) * 0.5;
+    const double chi = d >= 0.0 ? (d + root) * 0.5 : eps * eps / (2.0 * (root - d));
     const double dchi_dd = root > 0.0 ? chi / root : 0.5;
     if (kind == TermKind::mean_ratio) {
         const double chi13 = std::cbrt(chi);
@@ -175,6 +196,34 @@ inline TermGradient term_gradient(TermKind kind, const double (&b)[3][3], double
         }
     }
     return out;
+}
+
+/// Unit-cube coordinates of the 8 vertices (VTK order).
+inline constexpr std::array<std::array<std::int8_t, 3>, 8> unit_cube{{
+    {0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1},
+}};
+
+/// The inverse target of term t for a hex whose target (in the hex's own xi, eta, zeta frame) has
+/// inverse w_inverse: corner t's columns follow its neighbours' order, so its ideal Jacobian is
+/// W P_t with P_t the signed permutation of the unit cube's edges there, and its inverse target is
+/// P_t^T W^-1. The centre's axes are the hex frame itself (P = I).
+inline void term_target_inverse(int t, const double* w_inverse, double (&out)[9]) {
+    if (t >= 8) {
+        for (int i = 0; i < 9; ++i) out[i] = w_inverse[i];
+        return;
+    }
+    const auto& nb = hex_tables::corner_neighbors[static_cast<std::size_t>(t)];
+    const auto& o = unit_cube[static_cast<std::size_t>(t)];
+    // P_t[k][j] = k-th coordinate of (cube(nb[j]) - cube(t))
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            double s = 0.0;
+            for (int k = 0; k < 3; ++k) {
+                const double p = unit_cube[static_cast<std::size_t>(nb[static_cast<std::size_t>(i)])][static_cast<std::size_t>(k)] - o[static_cast<std::size_t>(k)];
+                s += p * w_inverse[k * 3 + j];
+            }
+            out[i * 3 + j] = s;
+        }
 }
 
 /// b = a * w_inverse (w_inverse row-major 3x3; column j of b = sum_i a_i w_inverse[i][j]).

@@ -39,7 +39,7 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
         return out;
     }
     auto function = new ObjectiveFunction(objective, settings.terms);
-    auto manifold = std::make_unique<MovableVerticesManifold>(constraints, objective.movable(), settings.threads);
+    auto manifold = std::make_unique<MovableVerticesManifold>(constraints, objective.movable(), objective.length_scale(), settings.threads);
     // Ceres takes ownership of both. All-free problems skip the manifold (Ceres' Euclidean path).
     std::unique_ptr<ceres::GradientProblem> problem;
     if (manifold->euclidean()) problem = std::make_unique<ceres::GradientProblem>(function);

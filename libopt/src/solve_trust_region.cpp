@@ -28,7 +28,8 @@ struct TermResidual {
     double beta = 0.0;
     double inv_scale = 1.0;
     double weight = 1.0;   // sqrt(2 / terms)
-    const double* w_inverse = nullptr;
+    bool has_target = false;
+    std::array<double, 9> w_inverse{};  // the term's inverse target (term_target_inverse)
 
     template <typename T>
     bool residual(const std::array<const T*, 8>& p, T* r) const {
@@ -38,7 +39,7 @@ struct TermResidual {
         T a[3][3];
         term_columns(q, term, a);
         T b[3][3];
-        if (w_inverse) apply_target(a, w_inverse, b);
+        if (has_target) apply_target(a, w_inverse.data(), b);
         else
             for (int j = 0; j < 3; ++j)
                 for (int i = 0; i < 3; ++i) b[j][i] = a[j][i];
@@ -86,12 +87,14 @@ SolveOutcome solve_trust_region(const HexObjective& objective, const VertexConst
         return out;
     }
     // One 3-vector per vertex slot the terms read: movable ones from x, the others constant.
+    // In units of the length scale, like the L-BFGS variables.
     const auto& base = objective.positions();
+    const double inv_scale = 1.0 / objective.length_scale();
     std::vector<double> coords(3 * base.size());
     for (std::size_t s = 0; s < base.size(); ++s) {
-        coords[3 * s] = base[s].x;
-        coords[3 * s + 1] = base[s].y;
-        coords[3 * s + 2] = base[s].z;
+        coords[3 * s] = base[s].x * inv_scale;
+        coords[3 * s + 1] = base[s].y * inv_scale;
+        coords[3 * s + 2] = base[s].z * inv_scale;
     }
     const auto& movable = objective.movable();
     for (std::size_t i = 0; i < movable.size(); ++i)
@@ -111,7 +114,7 @@ SolveOutcome solve_trust_region(const HexObjective& objective, const VertexConst
                 problem.SetParameterBlockConstant(p);
             } else {
                 const Vertex v = movable[static_cast<std::size_t>(var)];
-                if (constraints.role(v) != VertexRole::free) problem.SetManifold(p, new VertexManifold(constraints, v));
+                if (constraints.role(v) != VertexRole::free) problem.SetManifold(p, new VertexManifold(constraints, v, objective.length_scale()));
             }
         }
         return p;
@@ -122,8 +125,13 @@ SolveOutcome solve_trust_region(const HexObjective& objective, const VertexConst
         std::array<double*, 8> p;
         for (std::size_t k = 0; k < 8; ++k) p[k] = block(slots[k]);
         for (int t = 0; t < terms_per_hex; ++t) {
-            TermResidual r{t, settings.terms.kind, settings.terms.eps, settings.terms.beta, 1.0 / objective.length_scale(), weight,
-                           objective.target_inverse(ci)};
+            TermResidual r{t, settings.terms.kind, settings.terms.eps, settings.terms.beta, 1.0, weight};
+            if (const double* w = objective.target_inverse(ci)) {
+                r.has_target = true;
+                double m[9];
+                term_target_inverse(t, w, m);
+                std::copy(m, m + 9, r.w_inverse.begin());
+            }
             if (t < 8) {
                 const auto& nb = hex_tables::corner_neighbors[static_cast<std::size_t>(t)];
                 problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CornerFunctor, 1, 3, 3, 3, 3>(new CornerFunctor{r}), nullptr,

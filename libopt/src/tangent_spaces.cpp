@@ -58,15 +58,15 @@ TangentBasis tangent_basis(const VertexConstraints& constraints, Vertex v, const
     return basis_from_direction(role, direction);
 }
 
-VertexManifold::VertexManifold(const VertexConstraints& constraints, Vertex v)
-    : constraints_(constraints), vertex_(v), dimension_(dimension_of(constraints.role(v))) {}
+VertexManifold::VertexManifold(const VertexConstraints& constraints, Vertex v, double scale)
+    : constraints_(constraints), vertex_(v), dimension_(dimension_of(constraints.role(v))), scale_(scale) {}
 
 bool VertexManifold::Plus(const double* x, const double* delta, double* out) const {
     const Vec3 p{x[0], x[1], x[2]};
-    const TangentBasis b = tangent_basis(constraints_, vertex_, p);
+    const TangentBasis b = tangent_basis(constraints_, vertex_, p * scale_);
     Vec3 q = p;
     for (int k = 0; k < b.dimension; ++k) q += delta[k] * b.axis[k];
-    const Vec3 r = constraints_.project(vertex_, q);
+    const Vec3 r = constraints_.project(vertex_, q * scale_) / scale_;
     out[0] = r.x;
     out[1] = r.y;
     out[2] = r.z;
@@ -74,28 +74,28 @@ bool VertexManifold::Plus(const double* x, const double* delta, double* out) con
 }
 
 bool VertexManifold::PlusJacobian(const double* x, double* jacobian) const {
-    const TangentBasis b = tangent_basis(constraints_, vertex_, {x[0], x[1], x[2]});
+    const TangentBasis b = tangent_basis(constraints_, vertex_, Vec3{x[0], x[1], x[2]} * scale_);
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < b.dimension; ++k) jacobian[r * b.dimension + k] = b.axis[k][r];
     return true;
 }
 
 bool VertexManifold::Minus(const double* y, const double* x, double* out) const {
-    const TangentBasis b = tangent_basis(constraints_, vertex_, {x[0], x[1], x[2]});
+    const TangentBasis b = tangent_basis(constraints_, vertex_, Vec3{x[0], x[1], x[2]} * scale_);
     const Vec3 d{y[0] - x[0], y[1] - x[1], y[2] - x[2]};
     for (int k = 0; k < b.dimension; ++k) out[k] = dot(d, b.axis[k]);
     return true;
 }
 
 bool VertexManifold::MinusJacobian(const double* x, double* jacobian) const {
-    const TangentBasis b = tangent_basis(constraints_, vertex_, {x[0], x[1], x[2]});
+    const TangentBasis b = tangent_basis(constraints_, vertex_, Vec3{x[0], x[1], x[2]} * scale_);
     for (int k = 0; k < b.dimension; ++k)
         for (int r = 0; r < 3; ++r) jacobian[k * 3 + r] = b.axis[k][r];
     return true;
 }
 
-MovableVerticesManifold::MovableVerticesManifold(const VertexConstraints& constraints, std::vector<Vertex> movable, int threads)
-    : constraints_(constraints), movable_(std::move(movable)), threads_(threads) {
+MovableVerticesManifold::MovableVerticesManifold(const VertexConstraints& constraints, std::vector<Vertex> movable, double scale, int threads)
+    : constraints_(constraints), movable_(std::move(movable)), scale_(scale), threads_(threads) {
     tangent_offset_.reserve(movable_.size() + 1);
     for (Vertex v : movable_) {
         tangent_offset_.push_back(tangent_);
@@ -115,7 +115,7 @@ const TangentBasis& MovableVerticesManifold::basis(std::size_t i, const double* 
     const Vec3 p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
     if (output_valid_[i] && output_at_[i] == p) return output_[i];
     if (!base_valid_[i] || !(base_at_[i] == p)) {
-        base_[i] = tangent_basis(constraints_, movable_[i], p);
+        base_[i] = tangent_basis(constraints_, movable_[i], p * scale_);
         base_at_[i] = p;
         base_valid_[i] = 1;
     }
@@ -139,7 +139,7 @@ bool MovableVerticesManifold::Plus(const double* x, const double* delta, double*
             Vec3 q{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
             for (int k = 0; k < b.dimension; ++k) q += d[k] * b.axis[k];
             Vec3 direction;
-            const Vec3 r = constraints_.project(v, q, &direction);
+            const Vec3 r = constraints_.project(v, q * scale_, &direction) / scale_;
             out[3 * i] = r.x;
             out[3 * i + 1] = r.y;
             out[3 * i + 2] = r.z;

@@ -23,7 +23,9 @@ TangentBasis tangent_basis(const VertexConstraints& constraints, Vertex v, const
 /// One vertex (ambient 3) for ceres::Problem: used by the trust-region solver.
 class VertexManifold final : public ceres::Manifold {
 public:
-    VertexManifold(const VertexConstraints& constraints, Vertex v);
+    /// Coordinates are in units of `scale` (the solvers' variables); projection happens in the
+    /// mesh's units.
+    VertexManifold(const VertexConstraints& constraints, Vertex v, double scale);
     int AmbientSize() const override { return 3; }
     int TangentSize() const override { return dimension_; }
     bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
@@ -35,6 +37,7 @@ private:
     const VertexConstraints& constraints_;
     Vertex vertex_;
     int dimension_;
+    double scale_;
 };
 
 /// All movable vertices at once (ambient 3 per vertex) for ceres::GradientProblem: used by the
@@ -42,7 +45,7 @@ private:
 /// projection after a step does not query the surface again.
 class MovableVerticesManifold final : public ceres::Manifold {
 public:
-    MovableVerticesManifold(const VertexConstraints& constraints, std::vector<Vertex> movable, int threads);
+    MovableVerticesManifold(const VertexConstraints& constraints, std::vector<Vertex> movable, double scale, int threads);
     int AmbientSize() const override { return ambient_; }
     int TangentSize() const override { return tangent_; }
     bool Plus(const double* x, const double* delta, double* x_plus_delta) const override;
@@ -60,6 +63,7 @@ private:
     std::vector<int> tangent_offset_;
     int ambient_ = 0;
     int tangent_ = 0;
+    double scale_ = 1.0;
     int threads_ = 0;
     // Two cached bases per vertex: at the last point a basis was asked for (the line search's
     // base point) and at the last point Plus produced (the next gradient's point).

@@ -9,8 +9,10 @@ prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build" --prefix "$prefix" >/dev/null
 test -f "$prefix/include/hexsheet/hex/mesh.h"
+test -f "$prefix/include/hexsheet/opt/optimize.h"
 cmake -S "$source/examples" -B "$prefix/examples-build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$prefix/examples-build" >/dev/null
 "$prefix/examples-build/grid_quality" "$prefix/twisted.vtu"
+"$prefix/examples-build/untangle_grid" "$prefix/untangled.vtu" | grep -q "inverted [1-9][0-9]* -> 0"
 "$prefix/bin/hexsheet" -q info "$prefix/twisted.vtu" --json | grep -q '"cells": 512'
 echo "installed package found, example built and ran"

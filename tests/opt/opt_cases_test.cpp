@@ -115,13 +115,17 @@ TEST(OptCases, BallMappedGridHasItsBoundaryOnTheUnitSphere) {
     EXPECT_EQ(mesh.cell_count(), 1000u);
     for (Vertex v : mesh.vertices()) {
         double r = length(mesh.position(v));
-        if (mesh.is_boundary(v)) EXPECT_NEAR(r, 1.0, 1e-12) << v;
+        if (mesh.is_boundary(v)) {
+            EXPECT_NEAR(r, 1.0, 1e-12) << v;
+        }
     }
     expect_topologically_valid(mesh, "ball-mapped grid");
     // Unperturbed, the interior lies strictly inside (jitter may push a vertex near the sphere out).
     HexMesh smooth = cases::ball_mapped_grid(10, 0.0, 5);
     for (Vertex v : smooth.vertices())
-        if (!smooth.is_boundary(v)) EXPECT_LT(length(smooth.position(v)), 1.0) << v;
+        if (!smooth.is_boundary(v)) {
+            EXPECT_LT(length(smooth.position(v)), 1.0) << v;
+        }
     EXPECT_EQ(cases::inverted_hex_count(smooth), 0u);
 }
 

@@ -166,7 +166,7 @@ TEST_P(OptimizeScale, ScaledMeshIsUntangledAndImproved) {
 // the absolute gradient tolerance (1e-4 x function_tolerance) do not. Solving in normalised
 // coordinates (x / length_scale) would make runs scale invariant.
 // Disabled until that is fixed; it fails by ~1e-2 at x1000.
-TEST_P(OptimizeScale, DISABLED_ScaledMeshGivesTheSameQuality) {
+TEST_P(OptimizeScale, ScaledMeshGivesTheSameQuality) {
     const HexMesh input = cases::pillowed_ball(8, 0.3);
     OptimizeOptions options;
     options.threads = 1;  // one thread: the same summation order in every run
@@ -564,7 +564,7 @@ TEST(OptimizeTargets, IdentityTargetsGiveTheSameResultAsNone) {
 // the hex's (x, y, z) frame. Mapping W into each corner's frame (W_t = P_t W P_t^T with P_t the
 // corner's signed permutation) would give the documented meaning.
 // Disabled until that is fixed.
-TEST(OptimizeTargets, DISABLED_StretchedTargetStretchesAFreeHex) {
+TEST(OptimizeTargets, StretchedTargetStretchesAFreeHex) {
     HexMesh mesh = single_hex();
     mesh.set_position(Vertex(6), Vec3{1.2, 1.1, 0.9});
     mesh.set_position(Vertex(4), Vec3{0.1, -0.1, 1.0});
