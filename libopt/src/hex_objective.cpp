@@ -1,7 +1,5 @@
 #include "hex_objective.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -29,6 +27,7 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
                            const std::vector<std::array<double, 9>>& targets, int threads)
     : cells_(std::move(cells)), movable_(std::move(movable)), threads_(threads) {
     arena_ = std::make_unique<tbb::task_arena>(threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency());
+    chunks_.resize(static_cast<std::size_t>(arena_->max_concurrency()));
     positions_.resize(mesh.vertex_slots());
     for (Vertex v : mesh.vertices()) positions_[static_cast<std::size_t>(v.idx())] = mesh.position(v);
     variable_of_.assign(mesh.vertex_slots(), -1);
@@ -97,16 +96,27 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} * length_scale_;
     const std::size_t n = variable_count();
     const double inv_scale = 1.0 / length_scale_;
-    for (Accumulator& a : locals_) {
+    // One fixed, contiguous block of cells per accumulator, summed in block order: the result is
+    // the same on every run (for a given thread count), whichever thread runs which block.
+    const std::size_t blocks = chunks_.size();
+    for (Accumulator& a : chunks_) {
         a.sum = 0.0;
         a.min_det = std::numeric_limits<double>::infinity();
         a.nonpositive = 0;
-        if (gradient) std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
+        if (gradient) {
+            if (a.gradient.size() != n) a.gradient.assign(n, 0.0);
+            else std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
+        }
     }
-    auto body = [&](const tbb::blocked_range<std::size_t>& range) {
-        Accumulator& acc = locals_.local();
-        if (gradient && acc.gradient.size() != n) acc.gradient.assign(n, 0.0);
-        for (std::size_t ci = range.begin(); ci != range.end(); ++ci) {
+    auto body = [&](std::size_t block) {
+        Accumulator& acc = chunks_[block];
+        const std::size_t first = cells_.size() * block / blocks;
+        const std::size_t last = cells_.size() * (block + 1) / blocks;
+        // Locals, not the accumulator's fields: the accumulators of two blocks share cache lines.
+        double sum = 0.0;
+        double min_det = std::numeric_limits<double>::infinity();
+        std::size_t nonpositive = 0;
+        for (std::size_t ci = first; ci != last; ++ci) {
             const auto& slots = cell_slots_[ci];
             std::array<Vec3, 8> p;
             for (int k = 0; k < 8; ++k) p[static_cast<std::size_t>(k)] = positions_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])] * inv_scale;
@@ -142,9 +152,9 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                     for (auto& row : tg.grad)
                         for (double& v : row) v *= scale;
                 }
-                acc.sum += tg.value;
-                acc.min_det = std::min(acc.min_det, tg.det);
-                if (tg.det <= 0.0) ++acc.nonpositive;
+                sum += tg.value;
+                min_det = std::min(min_det, tg.det);
+                if (tg.det <= 0.0) ++nonpositive;
                 if (gradient) {
                     double ga[3][3];
                     if (w_inv) pull_back_target(tg.grad, m, ga);
@@ -164,15 +174,17 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                 }
             }
         }
+        acc.sum = sum;
+        acc.min_det = min_det;
+        acc.nonpositive = nonpositive;
     };
-    arena_->execute([&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells_.size(), 256), body); });
+    arena_->execute([&] { tbb::parallel_for(std::size_t{0}, blocks, body); });
 
     double sum = 0.0;
     EvaluationStats s;
     s.min_det = std::numeric_limits<double>::infinity();
     if (gradient) std::fill(gradient, gradient + n, 0.0);
-    for (Accumulator& a : locals_) {
-        if (gradient && a.gradient.size() != n) continue;  // a thread that took no range this time
+    for (const Accumulator& a : chunks_) {
         sum += a.sum;
         s.min_det = std::min(s.min_det, a.min_det);
         s.nonpositive += a.nonpositive;

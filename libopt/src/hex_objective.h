@@ -3,7 +3,6 @@
 // evaluation after construction.
 #pragma once
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
 #include <array>
@@ -68,7 +67,7 @@ public:
     std::int32_t variable_of(std::int32_t slot) const { return variable_of_[static_cast<std::size_t>(slot)]; }
 
 private:
-    struct Accumulator {
+    struct alignas(64) Accumulator {
         std::vector<double> gradient;
         double sum = 0.0;
         double min_det = std::numeric_limits<double>::infinity();
@@ -85,7 +84,7 @@ private:
     // Built once: a task arena of the requested size and per-thread accumulators, so an
     // evaluation allocates nothing.
     std::unique_ptr<tbb::task_arena> arena_;
-    mutable tbb::enumerable_thread_specific<Accumulator> locals_;
+    mutable std::vector<Accumulator> chunks_;  // one per block of cells (see evaluate)
 };
 
 }  // namespace hexsheet::opt_detail

@@ -166,10 +166,7 @@ public:
             objective.evaluate(x.data(), nullptr, shape_terms, &stats);
             TermSettings terms = shape_terms;
             if (stats.nonpositive > 0) terms.eps = eps;
-            SolveSettings s = settings("shape", terms, options_.max_iterations);
-            s.function_tolerance = options_.function_tolerance;
-            SolveOutcome o = solve(objective, x, s);
-            summary_.iterations += o.iterations;
+            SolveOutcome o = solve_with_restarts(objective, x, "shape", terms, options_.max_iterations);
             consider(x);
             termination = o.termination;
             // Polish: the inverse scaled Jacobian to the power 1.5 over the whole mesh (kept if the
@@ -248,6 +245,36 @@ private:
         return s;
     }
 
+    /// A solve that restarts L-BFGS (fresh curvature memory) when it stops on a line-search
+    /// failure or a stalled step while the objective still falls, until the iterations run out or
+    /// a whole restart gains less than the function tolerance.
+    SolveOutcome solve_with_restarts(const HexObjective& objective, std::vector<double>& x, const std::string& phase, const TermSettings& terms,
+                                     int max_iterations) {
+        SolveOutcome total;
+        int left = max_iterations;
+        for (int restart = 0; left > 0 && restart < 20; ++restart) {
+            SolveSettings s = settings(phase, terms, left);
+            s.function_tolerance = options_.function_tolerance;
+            const SolveOutcome o = solve(objective, x, s);
+            summary_.iterations += o.iterations;
+            left -= std::max(1, o.iterations);
+            if (restart == 0) total.initial_cost = o.initial_cost;
+            total.final_cost = o.final_cost;
+            total.iterations += o.iterations;
+            total.termination = o.termination;
+            const double gain = (o.initial_cost - o.final_cost) / std::max(std::abs(o.initial_cost), 1e-300);
+            if (options_.solver != SolverKind::lbfgs || o.termination != "converged" || gain < 1e3 * options_.function_tolerance || out_of_time()) break;
+        }
+        if (left <= 0 && total.termination == "converged") total.termination = "iteration limit";
+        return total;
+    }
+
+    void report_phase(const char* phase, const State& from, const State& to, bool kept) const {
+        if (!options_.progress) return;
+        std::fprintf(stderr, "  %s: min scaled Jacobian %.4f -> %.4f, mean %.4f -> %.4f, %s\n", phase, from.min_scaled_jacobian, to.min_scaled_jacobian,
+                     from.mean_scaled_jacobian, to.mean_scaled_jacobian, kept ? "kept" : "discarded");
+    }
+
     void polish(const HexObjective& objective, std::vector<double>& x) {
         const State shaped = snapshot(x);
         std::vector<double> polished = x;
@@ -257,7 +284,10 @@ private:
         s.function_tolerance = options_.function_tolerance;
         summary_.iterations += solve(objective, polished, s).iterations;
         const State p = snapshot(polished);
-        if (p.inverted <= shaped.inverted && p.min_scaled_jacobian >= shaped.min_scaled_jacobian) {
+        // "Does not drop" up to round-off: a minimum held by fixed vertices moves in the last digits.
+        const bool keep = p.inverted <= shaped.inverted && p.min_scaled_jacobian >= shaped.min_scaled_jacobian - 1e-9;
+        report_phase("polish", shaped, p, keep);
+        if (keep) {
             x = std::move(polished);
             consider(x);
         }
@@ -292,8 +322,10 @@ private:
         std::vector<double> candidate = objective.variables_of(mesh_);
         const State p = snapshot(candidate);
         // Kept when it lifts the minimum at a cost of at most 0.1 % of the mean.
-        if (p.inverted <= before.inverted && p.min_scaled_jacobian > before.min_scaled_jacobian &&
-            p.mean_scaled_jacobian >= before.mean_scaled_jacobian * (1.0 - 1e-3)) {
+        const bool keep = p.inverted <= before.inverted && p.min_scaled_jacobian > before.min_scaled_jacobian &&
+                          p.mean_scaled_jacobian >= before.mean_scaled_jacobian * (1.0 - 1e-3);
+        report_phase("spot polish", before, p, keep);
+        if (keep) {
             x = std::move(candidate);
             consider(x);
         } else {

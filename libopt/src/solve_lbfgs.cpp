@@ -49,6 +49,9 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
     options.line_search_direction_type = ceres::LBFGS;
     // Rank 8 instead of Ceres' 20: 2 x 8 vectors of 3 doubles per vertex is most of the memory.
     options.max_lbfgs_rank = 8;
+    // The objective is a mean over terms, so its curvature is far from 1: scale the initial
+    // inverse Hessian by the last step (Nocedal & Wright 6.20) instead of taking the identity.
+    options.use_approximate_eigenvalue_bfgs_scaling = true;
     options.max_num_iterations = settings.max_iterations;
     options.function_tolerance = settings.function_tolerance;
     options.gradient_tolerance = 1e-4 * settings.function_tolerance;
