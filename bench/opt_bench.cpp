@@ -35,7 +35,29 @@ struct Outcome {
     double seconds = 0.0;
     HexQualityMeasures after;
     std::string note;
+    double peak_extra_bytes = 0.0;  ///< peak RSS during the run minus RSS at its start (largest of the repeats)
 };
+
+/// VmRSS or VmHWM of this process, bytes (Linux /proc/self/status); 0 if unavailable.
+double status_bytes(const char* field) {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0.0;
+    char line[256];
+    double kb = 0.0;
+    const std::size_t n = std::strlen(field);
+    while (std::fgets(line, sizeof line, f))
+        if (!std::strncmp(line, field, n)) kb = std::atof(line + n + 1);
+    std::fclose(f);
+    return kb * 1024.0;
+}
+
+/// Resets the peak RSS (VmHWM) to the current RSS (Linux >= 4.0: write 5 to clear_refs).
+void reset_peak() {
+    if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+        std::fputs("5", f);
+        std::fclose(f);
+    }
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -48,9 +70,12 @@ Outcome timed(const Case& c, int repeat, F&& run) {
     Outcome out;
     for (int r = 0; r < repeat; ++r) {
         HexMesh mesh = c.make();
+        reset_peak();
+        const double start_rss = status_bytes("VmRSS:");
         const auto t0 = std::chrono::steady_clock::now();
         out.note = run(mesh);
         times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        out.peak_extra_bytes = std::max(out.peak_extra_bytes, status_bytes("VmHWM:") - start_rss);
         out.after = measure_hex_quality(mesh);
     }
     out.seconds = median(times);
@@ -58,12 +83,14 @@ Outcome timed(const Case& c, int repeat, F&& run) {
 }
 
 std::string cell(const Outcome& o) {
+    char time[32];
+    std::snprintf(time, sizeof time, o.seconds < 0.1 ? "%.3f s" : "%.2f s", o.seconds);
     char buf[160];
     if (o.after.inverted > 0)
-        std::snprintf(buf, sizeof buf, "%.2f s (%zu left inverted; %.3f / %.3f)", o.seconds, o.after.inverted, o.after.min_scaled_jacobian,
+        std::snprintf(buf, sizeof buf, "%s (%zu left inverted; %.3f / %.3f)", time, o.after.inverted, o.after.min_scaled_jacobian,
                       o.after.mean_scaled_jacobian);
     else
-        std::snprintf(buf, sizeof buf, "%.2f s (%.3f / %.3f)", o.seconds, o.after.min_scaled_jacobian, o.after.mean_scaled_jacobian);
+        std::snprintf(buf, sizeof buf, "%s (%.3f / %.3f)", time, o.after.min_scaled_jacobian, o.after.mean_scaled_jacobian);
     return buf;
 }
 
@@ -81,7 +108,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) only_config = argv[++i];
         else if (!std::strcmp(argv[i], "--quick")) quick = true;
         else {
-            std::fprintf(stderr, "usage: opt_bench [--repeat K] [--threads T] [--only CASE] [--config untangle,lbfgs,cholesky,cgnr,laplace,smart,sliding] [--quick]\n");
+            std::fprintf(stderr, "usage: opt_bench [--repeat K] [--threads T] [--only CASE] [--config untangle,ceres-untangle,lbfgs,smoothed-lbfgs,cholesky,cgnr,laplace,smart,sliding] [--quick]\n");
             return 2;
         }
     }
@@ -110,6 +137,10 @@ int main(int argc, char** argv) {
     };
     OptimizeOptions lbfgs;
     lbfgs.threads = threads;
+    OptimizeOptions ceres_only = lbfgs;
+    ceres_only.smoothing_start = false;
+    OptimizeOptions smoothed = lbfgs;
+    smoothed.smoothing_start = true;
     OptimizeOptions cholesky = lbfgs;
     cholesky.solver = SolverKind::trust_region;
     OptimizeOptions cgnr = cholesky;
@@ -137,8 +168,10 @@ int main(int argc, char** argv) {
     };
     const TriangleSurface* sphere_surface = &*sphere;
     std::vector<Config> configs = {
-        {"untangle", "untangle (L-BFGS)", SIZE_MAX, optimizer(lbfgs, false)},
+        {"untangle", "untangle (Laplacian start, then L-BFGS if needed)", SIZE_MAX, optimizer(lbfgs, false)},
+        {"ceres-untangle", "untangle, no smoothing start (the regularised schedule alone)", SIZE_MAX, optimizer(ceres_only, false)},
         {"lbfgs", "optimize, L-BFGS", SIZE_MAX, optimizer(lbfgs, true)},
+        {"smoothed-lbfgs", "optimize, L-BFGS, from a Laplacian start", SIZE_MAX, optimizer(smoothed, true)},
         {"cholesky", "optimize, trust region + sparse Cholesky", 3000, optimizer(cholesky, true)},
         {"cgnr", "optimize, trust region + CGNR", 30000, optimizer(cgnr, true)},
         {"laplace", "Laplace", SIZE_MAX, smoother(SmoothMethod::laplacian)},
@@ -156,7 +189,8 @@ int main(int argc, char** argv) {
          }},
     };
     if (!only_config.empty())
-        configs.erase(std::remove_if(configs.begin(), configs.end(), [&](const Config& c) { return only_config.find(c.key) == std::string::npos; }),
+        configs.erase(std::remove_if(configs.begin(), configs.end(),
+                                     [&](const Config& c) { return ("," + only_config + ",").find("," + c.key + ",") == std::string::npos; }),
                       configs.end());
 
     std::printf("| mesh | hexes | inverted |");
@@ -171,9 +205,12 @@ int main(int argc, char** argv) {
         for (const Config& k : configs) {
             std::string text = "—";
             if ((k.key != "sliding" || c.sphere) && input.cells <= k.max_hexes) {
-                const Outcome o = timed(c, input.cells > 30000 ? 1 : repeat, k.run);
+                // The trust-region runs take minutes: once each.
+            const bool slow = input.cells > 30000 || k.key == "cholesky" || k.key == "cgnr";
+            const Outcome o = timed(c, slow ? 1 : repeat, k.run);
                 text = cell(o);
-                std::fprintf(stderr, "%s / %s: %s, %s\n", c.name.c_str(), k.key.c_str(), text.c_str(), o.note.c_str());
+                std::fprintf(stderr, "%s / %s: %s, %s; memory during the run %.0f bytes per hex\n", c.name.c_str(), k.key.c_str(), text.c_str(),
+                             o.note.c_str(), o.peak_extra_bytes / static_cast<double>(input.cells));
             }
             std::printf(" %s |", text.c_str());
             std::fflush(stdout);

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libeigen3-dev libopenmesh-dev libceres-dev libsuitesparse-dev libcgal-dev libtbb-dev
+  libeigen3-dev libopenmesh-dev libceres-dev libsuitesparse-dev libcgal-dev libtbb-dev libgoogle-glog-dev
   libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libexodusii-dev libnetcdf-dev zlib1g-dev

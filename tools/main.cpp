@@ -1,4 +1,6 @@
 // hexsheet: the command-line front end of the hexsheet libraries.
+#include <glog/logging.h>
+
 #include <exception>
 #include <iostream>
 
@@ -6,6 +8,11 @@
 
 int main(int argc, char** argv) {
     using namespace hexsheet::cli;
+    // Ceres reports recoverable events (a failed line search, a trial step that inverts a hex) as
+    // glog warnings; the optimiser handles them, so the command shows only errors.
+    FLAGS_minloglevel = google::GLOG_ERROR;
+    FLAGS_logtostderr = true;
+    google::InitGoogleLogging(argv[0]);
     CLI::App app{"hexsheet: all-hexahedral meshes built around sheets.\n"
                  "Exit status: 0 success, 1 the operation failed, 2 bad usage or unreadable input."};
     app.set_version_flag("--version", "hexsheet 0.1.0");

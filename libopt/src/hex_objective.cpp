@@ -25,21 +25,17 @@ bool invert3(const std::array<double, 9>& w, std::array<double, 9>& out) {
 
 HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
                            const std::vector<std::array<double, 9>>& targets, int threads)
-    : cells_(std::move(cells)), movable_(std::move(movable)), threads_(threads) {
+    : cells_(std::move(cells)), movable_(std::move(movable)), mesh_(mesh), threads_(threads) {
     arena_ = std::make_unique<tbb::task_arena>(threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency());
     chunks_.resize(static_cast<std::size_t>(arena_->max_concurrency()));
     positions_.resize(mesh.vertex_slots());
     for (Vertex v : mesh.vertices()) positions_[static_cast<std::size_t>(v.idx())] = mesh.position(v);
     variable_of_.assign(mesh.vertex_slots(), -1);
     for (std::size_t i = 0; i < movable_.size(); ++i) variable_of_[static_cast<std::size_t>(movable_[i].idx())] = static_cast<std::int32_t>(i);
-    cell_slots_.reserve(cells_.size());
     double edge_sum = 0.0;
     std::size_t edge_count = 0;
     for (Cell c : cells_) {
-        std::array<std::int32_t, 8> s{};
         const auto& cv = mesh.cell_vertices(c);
-        for (int k = 0; k < 8; ++k) s[static_cast<std::size_t>(k)] = cv[static_cast<std::size_t>(k)].idx();
-        cell_slots_.push_back(s);
         for (const auto& e : hex_tables::edge_vertices) {
             edge_sum += length(mesh.position(cv[static_cast<std::size_t>(e[0])]) - mesh.position(cv[static_cast<std::size_t>(e[1])]));
             ++edge_count;
@@ -103,13 +99,17 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         a.sum = 0.0;
         a.min_det = std::numeric_limits<double>::infinity();
         a.nonpositive = 0;
-        if (gradient) {
-            if (a.gradient.size() != n) a.gradient.assign(n, 0.0);
-            else std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
-        }
     }
+    for (std::size_t b = 1; b < blocks && gradient; ++b) {
+        Accumulator& a = chunks_[b];
+        if (a.gradient.size() != n) a.gradient.assign(n, 0.0);
+        else std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
+    }
+    // Block 0 accumulates straight into the caller's gradient: one buffer fewer.
+    if (gradient) std::fill(gradient, gradient + n, 0.0);
     auto body = [&](std::size_t block) {
         Accumulator& acc = chunks_[block];
+        double* block_gradient = block == 0 ? gradient : acc.gradient.data();
         const std::size_t first = cells_.size() * block / blocks;
         const std::size_t last = cells_.size() * (block + 1) / blocks;
         // Locals, not the accumulator's fields: the accumulators of two blocks share cache lines.
@@ -117,9 +117,9 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         double min_det = std::numeric_limits<double>::infinity();
         std::size_t nonpositive = 0;
         for (std::size_t ci = first; ci != last; ++ci) {
-            const auto& slots = cell_slots_[ci];
+            const auto& cv = mesh_.cell_vertices(cells_[ci]);
             std::array<Vec3, 8> p;
-            for (int k = 0; k < 8; ++k) p[static_cast<std::size_t>(k)] = positions_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])] * inv_scale;
+            for (std::size_t k = 0; k < 8; ++k) p[k] = positions_[static_cast<std::size_t>(cv[k].idx())] * inv_scale;
             const double* w_inv = target_inverse(ci);
             std::array<Vec3, 8> g{};
             for (int t = 0; t < terms_per_hex; ++t) {
@@ -152,6 +152,12 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                     for (auto& row : tg.grad)
                         for (double& v : row) v *= scale;
                 }
+                if (settings.mean_ratio_guard > 0.0 && settings.kind == TermKind::inverse_scaled_jacobian) {
+                    const TermGradient guard = term_gradient(TermKind::mean_ratio, b, settings.eps, 0.0);
+                    tg.value += settings.mean_ratio_guard * guard.value;
+                    for (int j = 0; j < 3; ++j)
+                        for (int r = 0; r < 3; ++r) tg.grad[j][r] += settings.mean_ratio_guard * guard.grad[j][r];
+                }
                 sum += tg.value;
                 min_det = std::min(min_det, tg.det);
                 if (tg.det <= 0.0) ++nonpositive;
@@ -165,9 +171,9 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
             }
             if (gradient) {
                 for (int k = 0; k < 8; ++k) {
-                    const std::int32_t var = variable_of_[static_cast<std::size_t>(slots[static_cast<std::size_t>(k)])];
+                    const std::int32_t var = variable_of_[static_cast<std::size_t>(cv[static_cast<std::size_t>(k)].idx())];
                     if (var < 0) continue;
-                    double* out = acc.gradient.data() + 3 * static_cast<std::size_t>(var);
+                    double* out = block_gradient + 3 * static_cast<std::size_t>(var);
                     out[0] += g[static_cast<std::size_t>(k)].x;
                     out[1] += g[static_cast<std::size_t>(k)].y;
                     out[2] += g[static_cast<std::size_t>(k)].z;
@@ -183,12 +189,12 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
     double sum = 0.0;
     EvaluationStats s;
     s.min_det = std::numeric_limits<double>::infinity();
-    if (gradient) std::fill(gradient, gradient + n, 0.0);
-    for (const Accumulator& a : chunks_) {
+    for (std::size_t b = 0; b < blocks; ++b) {
+        const Accumulator& a = chunks_[b];
         sum += a.sum;
         s.min_det = std::min(s.min_det, a.min_det);
         s.nonpositive += a.nonpositive;
-        if (gradient)
+        if (gradient && b > 0)
             for (std::size_t i = 0; i < n; ++i) gradient[i] += a.gradient[i];
     }
     const double norm = term_count() > 0 ? 1.0 / static_cast<double>(term_count()) : 0.0;

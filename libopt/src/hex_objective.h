@@ -23,6 +23,9 @@ struct TermSettings {
     double eps = 1e-9;   ///< determinant regularisation, in units of length_scale^3
     double beta = 0.0;   ///< Knupp's threshold, in the same units
     double power = 1.0;  ///< each shape term is raised to this power (> 1 weighs bad corners more)
+    /// With inverse_scaled_jacobian: plus this times the mean-ratio term. The scaled Jacobian
+    /// ignores edge lengths, so alone it lets an edge shrink to nothing; the mean ratio does not.
+    double mean_ratio_guard = 0.0;
 };
 
 /// What one evaluation saw besides the value.
@@ -59,7 +62,12 @@ public:
 
     /// The 9 vertex indices (into the variable/constant layout) of one term: used by the
     /// trust-region solver to build residual blocks.
-    const std::array<std::int32_t, 8>& cell_slots(std::size_t cell_index) const { return cell_slots_[cell_index]; }
+    std::array<std::int32_t, 8> cell_slots(std::size_t cell_index) const {
+        std::array<std::int32_t, 8> s{};
+        const auto& cv = mesh_.cell_vertices(cells_[cell_index]);
+        for (std::size_t k = 0; k < 8; ++k) s[k] = cv[k].idx();
+        return s;
+    }
     /// Positions of all vertex slots (constants and the values last written by set_positions).
     const std::vector<Vec3>& positions() const { return positions_; }
     const double* target_inverse(std::size_t cell_index) const;
@@ -75,7 +83,7 @@ private:
     };
     std::vector<Cell> cells_;
     std::vector<Vertex> movable_;
-    std::vector<std::array<std::int32_t, 8>> cell_slots_;
+    const HexMesh& mesh_;  // connectivity is read from it (it must outlive this and not change)
     std::vector<std::int32_t> variable_of_;
     mutable std::vector<Vec3> positions_;
     std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets

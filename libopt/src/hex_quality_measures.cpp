@@ -14,6 +14,10 @@
 namespace hexsheet {
 namespace {
 
+// Unusable: a non-positive (or NaN) Jacobian, or a hex so degenerate (an edge of almost zero
+// length) that Verdict's scaled Jacobian returns its 1e30 sentinel instead of a value in [-1, 1].
+bool unusable(const HexPoints& p, double scaled_jacobian) { return !(hex_jacobian(p) > 0.0) || !(scaled_jacobian <= 1.0 + 1e-9); }
+
 // Partial sums over a range of cells. Min and max start at the identities so that empty ranges
 // join cleanly; the caller maps "no cells" to zeros.
 struct Accumulator {
@@ -26,9 +30,10 @@ struct Accumulator {
 
     void add(const HexPoints& p) {
         ++cells;
-        // A NaN Jacobian (non-finite corners) counts as inverted: such a hex is no more usable.
-        if (!(hex_jacobian(p) > 0.0)) ++inverted;
-        const double scaled_jacobian = hex_scaled_jacobian(p);
+        double scaled_jacobian = hex_scaled_jacobian(p);
+        if (unusable(p, scaled_jacobian)) ++inverted;
+        // A degenerate hex counts as 0 (its limit), not Verdict's 1e30, in the min and the mean.
+        if (!(scaled_jacobian <= 1.0 + 1e-9)) scaled_jacobian = 0.0;
         min_scaled_jacobian = std::min(min_scaled_jacobian, scaled_jacobian);
         sum_scaled_jacobian += scaled_jacobian;
         const double condition = hex_condition(p);
@@ -97,7 +102,9 @@ std::vector<Cell> inverted_cells(const HexMesh& mesh) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.cell_slots(), grain), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
             const Cell c(static_cast<std::int32_t>(i));
-            if (!mesh.is_deleted(c) && !(hex_jacobian(mesh.cell_points(c)) > 0.0)) inverted[i] = 1;
+            if (mesh.is_deleted(c)) continue;
+            const HexPoints p = mesh.cell_points(c);
+            if (unusable(p, hex_scaled_jacobian(p))) inverted[i] = 1;
         }
     });
     std::vector<Cell> out;

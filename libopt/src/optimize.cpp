@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "hex_objective.h"
@@ -40,7 +41,9 @@ Selection select(const HexMesh& mesh, const VertexConstraints& constraints, cons
         std::vector<Cell> frontier;
         for (Cell c : mesh.cells()) {
             const auto p = mesh.cell_points(c);
-            if (hex_jacobian(p) <= 0.0 || hex_scaled_jacobian(p) < options.local_threshold) {
+            const double sj = hex_scaled_jacobian(p);
+            // Inverted, degenerate (Verdict's 1e30 sentinel) or below the threshold.
+            if (hex_jacobian(p) <= 0.0 || !(sj <= 1.0) || sj < options.local_threshold) {
                 in_region[static_cast<std::size_t>(c.idx())] = 1;
                 frontier.push_back(c);
             }
@@ -82,7 +85,9 @@ Selection select(const HexMesh& mesh, const VertexConstraints& constraints, cons
 
 /// A candidate result: fewer inverted hexes first, then a higher minimum scaled Jacobian.
 struct State {
-    std::vector<double> x;
+    /// The positions (variables), shared between best_ and latest_ when they are the same state;
+    /// null for a measurement only.
+    std::shared_ptr<const std::vector<double>> x;
     std::size_t inverted = 0;
     double min_scaled_jacobian = -std::numeric_limits<double>::infinity();
     double mean_scaled_jacobian = -std::numeric_limits<double>::infinity();
@@ -137,10 +142,10 @@ public:
         input_ = input;
         best_ = input;
         latest_ = input;
-        std::vector<double> x = input.x;
+        std::vector<double> x = *input.x;
         // Untangling alone leaves an untangled input as it is; optimising may start anywhere.
         bool smoothed = false;
-        if (options_.smoothing_start && (shape_phase || input.inverted > 0)) {
+        if (options_.smoothing_start.value_or(!shape_phase) && (shape_phase || input.inverted > 0)) {
             const auto t0 = Clock::now();
             smoothed = smoothing_start(objective, x);
             if (smoothed && options_.progress)
@@ -158,7 +163,7 @@ public:
         if (stats.nonpositive > 0) {
             const auto t0 = Clock::now();
             termination = untangle_phase(objective, x, shape_kind, eps);
-            summary_.untangle_seconds = seconds_since(t0);
+            summary_.untangle_seconds += seconds_since(t0);
         }
         if (shape_phase && !out_of_time()) {
             const auto t0 = Clock::now();
@@ -183,9 +188,9 @@ public:
         }
         if (out_of_time() && termination != "converged") termination = "time limit";
         const State& final_state = result();
-        if (final_state.x == input.x && x != input.x) termination = "kept input";
-        objective.write_back(final_state.x, mesh_);
-        const double shape_after = objective.evaluate(final_state.x.data(), nullptr, shape_terms, &stats);
+        if (*final_state.x == *input.x && x != *input.x) termination = "kept input";
+        objective.write_back(*final_state.x, mesh_);
+        const double shape_after = objective.evaluate(final_state.x->data(), nullptr, shape_terms, &stats);
         summary_.objective_after = stats.nonpositive == 0 ? shape_after : std::numeric_limits<double>::quiet_NaN();
         summary_.after = measure_hex_quality(mesh_);
         summary_.still_inverted = inverted_cells(mesh_);
@@ -200,7 +205,7 @@ private:
     static TermSettings shape_settings(ShapeObjective objective) {
         switch (objective) {
         case ShapeObjective::condition: return {TermKind::condition, shape_eps, 0.0};
-        case ShapeObjective::scaled_jacobian: return {TermKind::inverse_scaled_jacobian, shape_eps, 0.0};
+        case ShapeObjective::scaled_jacobian: return {TermKind::inverse_scaled_jacobian, shape_eps, 0.0, 1.0, 0.1};
         case ShapeObjective::mean_ratio: break;
         }
         return {TermKind::mean_ratio, shape_eps, 0.0};
@@ -229,9 +234,9 @@ private:
                                                             : opt_detail::solve_lbfgs(objective, constraints_, x, s);
     }
 
-    State snapshot(const std::vector<double>& x) const {
+    State snapshot(const std::vector<double>& x, bool keep_positions = true) const {
         State s;
-        s.x = x;
+        if (keep_positions) s.x = std::make_shared<const std::vector<double>>(x);
         if (!all_finite(x)) {
             s.inverted = std::numeric_limits<std::size_t>::max();
             return s;
@@ -252,7 +257,7 @@ private:
                                      int max_iterations) {
         SolveOutcome total;
         int left = max_iterations;
-        for (int restart = 0; left > 0 && restart < 20; ++restart) {
+        for (int restart = 0; left > 0 && restart < 4; ++restart) {
             SolveSettings s = settings(phase, terms, left);
             s.function_tolerance = options_.function_tolerance;
             const SolveOutcome o = solve(objective, x, s);
@@ -276,14 +281,14 @@ private:
     }
 
     void polish(const HexObjective& objective, std::vector<double>& x) {
-        const State shaped = snapshot(x);
+        const State shaped = snapshot(x, false);
         std::vector<double> polished = x;
         TermSettings terms = shape_settings(ShapeObjective::scaled_jacobian);
         terms.power = 1.5;
         SolveSettings s = settings("polish", terms, options_.polish_iterations);
         s.function_tolerance = options_.function_tolerance;
         summary_.iterations += solve(objective, polished, s).iterations;
-        const State p = snapshot(polished);
+        const State p = snapshot(polished, false);
         // "Does not drop" up to round-off: a minimum held by fixed vertices moves in the last digits.
         const bool keep = p.inverted <= shaped.inverted && p.min_scaled_jacobian >= shaped.min_scaled_jacobian - 1e-9;
         report_phase("polish", shaped, p, keep);
@@ -294,11 +299,14 @@ private:
     }
 
     void spot_polish(const HexObjective& objective, std::vector<double>& x) {
-        const State before = snapshot(x);  // also leaves x in the mesh
+        const State before = snapshot(x, false);  // also leaves x in the mesh
         // The worst 1 % of the hexes (and one ring around them).
         std::vector<double> sj;
         sj.reserve(objective.cells().size());
-        for (Cell c : objective.cells()) sj.push_back(hex_scaled_jacobian(mesh_.cell_points(c)));
+        for (Cell c : objective.cells()) {
+            const double v = hex_scaled_jacobian(mesh_.cell_points(c));
+            sj.push_back(v <= 1.0 ? v : 0.0);  // a degenerate hex (1e30) is among the worst
+        }
         const std::size_t k = sj.size() / 100;
         std::nth_element(sj.begin(), sj.begin() + static_cast<std::ptrdiff_t>(k), sj.end());
         OptimizeOptions local = options_;
@@ -320,7 +328,7 @@ private:
         }
         spot.write_back(y, mesh_);
         std::vector<double> candidate = objective.variables_of(mesh_);
-        const State p = snapshot(candidate);
+        const State p = snapshot(candidate, false);
         // Kept when it lifts the minimum at a cost of at most 0.1 % of the mean.
         const bool keep = p.inverted <= before.inverted && p.min_scaled_jacobian > before.min_scaled_jacobian &&
                           p.mean_scaled_jacobian >= before.mean_scaled_jacobian * (1.0 - 1e-3);
@@ -375,7 +383,7 @@ private:
         if (better(s, best_)) best_ = std::move(s);
     }
 
-    const State& result() const { return latest_.inverted <= best_.inverted && !latest_.x.empty() ? latest_ : best_; }
+    const State& result() const { return latest_.inverted <= best_.inverted && latest_.x ? latest_ : best_; }
 
     /// Garanzha et al.'s schedule: solve with eps, then shrink eps by how much the energy fell,
     /// until every term determinant is positive. Returns the termination words.
@@ -400,7 +408,7 @@ private:
             summary_.iterations += o.iterations;
             ++summary_.untangle_rounds;
             if (!all_finite(x)) {
-                x = best_.x;
+                x = *best_.x;
                 return "failed: non-finite positions";
             }
             const double after = objective.evaluate(x.data(), nullptr, terms, &stats);

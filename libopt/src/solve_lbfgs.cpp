@@ -4,6 +4,7 @@
 #include <ceres/gradient_problem.h>
 #include <ceres/gradient_problem_solver.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -39,16 +40,21 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
         return out;
     }
     auto function = new ObjectiveFunction(objective, settings.terms);
-    auto manifold = std::make_unique<MovableVerticesManifold>(constraints, objective.movable(), objective.length_scale(), settings.threads);
-    // Ceres takes ownership of both. All-free problems skip the manifold (Ceres' Euclidean path).
+    // Ceres takes ownership of both. All-free problems need no manifold (and its per-vertex basis
+    // caches): Ceres' Euclidean path.
+    const bool constrained = std::any_of(objective.movable().begin(), objective.movable().end(),
+                                         [&](Vertex v) { return constraints.role(v) != VertexRole::free; });
     std::unique_ptr<ceres::GradientProblem> problem;
-    if (manifold->euclidean()) problem = std::make_unique<ceres::GradientProblem>(function);
-    else problem = std::make_unique<ceres::GradientProblem>(function, manifold.release());
+    if (!constrained) problem = std::make_unique<ceres::GradientProblem>(function);
+    else
+        problem = std::make_unique<ceres::GradientProblem>(
+            function, new MovableVerticesManifold(constraints, objective.movable(), objective.length_scale(), settings.threads));
 
     ceres::GradientProblemSolver::Options options;
     options.line_search_direction_type = ceres::LBFGS;
-    // Rank 8 instead of Ceres' 20: 2 x 8 vectors of 3 doubles per vertex is most of the memory.
-    options.max_lbfgs_rank = 8;
+    // Rank 7 instead of Ceres' 20: 2 x rank vectors of 3 doubles per vertex are the largest part
+    // of the memory (docs/benchmarks.md); lower ranks cost quality on the pillowed balls.
+    options.max_lbfgs_rank = 7;
     // The objective is a mean over terms, so its curvature is far from 1: scale the initial
     // inverse Hessian by the last step (Nocedal & Wright 6.20) instead of taking the identity.
     options.use_approximate_eigenvalue_bfgs_scaling = true;

@@ -28,6 +28,7 @@ struct TermResidual {
     double beta = 0.0;
     double inv_scale = 1.0;
     double weight = 1.0;   // sqrt(2 / terms)
+    double guard = 0.0;    // TermSettings::mean_ratio_guard
     bool has_target = false;
     std::array<double, 9> w_inverse{};  // the term's inverse target (term_target_inverse)
 
@@ -43,13 +44,14 @@ struct TermResidual {
         else
             for (int j = 0; j < 3; ++j)
                 for (int i = 0; i < 3; ++i) b[j][i] = a[j][i];
-        const T f = term_value(kind, b, eps, beta);
+        T f = term_value(kind, b, eps, beta);
+        if (guard > 0.0 && kind == TermKind::inverse_scaled_jacobian) f += T(guard) * term_value(TermKind::mean_ratio, b, eps, 0.0);
         using std::sqrt;
         // Shape terms are 1 at the ideal corner: r = f - 1 is a zero-residual least-squares
         // problem (Gauss-Newton's model is good near the optimum; r = sqrt(f) was not: it stalls).
         // Knupp's term is 0 once valid: r = sqrt(f).
         if (kind == TermKind::knupp) r[0] = f > T(0.0) ? T(weight) * sqrt(f) : T(0.0);
-        else r[0] = T(weight) * (f - T(1.0));
+        else r[0] = T(weight) * (f - T(guard > 0.0 && kind == TermKind::inverse_scaled_jacobian ? 1.0 + guard : 1.0));
         return true;
     }
 };
@@ -121,11 +123,11 @@ SolveOutcome solve_trust_region(const HexObjective& objective, const VertexConst
     };
     const double weight = std::sqrt(2.0 / static_cast<double>(objective.term_count()));
     for (std::size_t ci = 0; ci < objective.cells().size(); ++ci) {
-        const auto& slots = objective.cell_slots(ci);
+        const auto slots = objective.cell_slots(ci);
         std::array<double*, 8> p;
         for (std::size_t k = 0; k < 8; ++k) p[k] = block(slots[k]);
         for (int t = 0; t < terms_per_hex; ++t) {
-            TermResidual r{t, settings.terms.kind, settings.terms.eps, settings.terms.beta, 1.0, weight};
+            TermResidual r{t, settings.terms.kind, settings.terms.eps, settings.terms.beta, 1.0, weight, settings.terms.mean_ratio_guard};
             if (const double* w = objective.target_inverse(ci)) {
                 r.has_target = true;
                 double m[9];

@@ -12,8 +12,11 @@ namespace hexsheet {
 
 struct HexQualityMeasures {
     std::size_t cells = 0;
-    /// Hexes with a non-positive Jacobian at a corner or the centre (hex_jacobian <= 0).
+    /// Unusable hexes: a non-positive Jacobian at a corner or the centre (hex_jacobian <= 0), or
+    /// so degenerate (an edge of almost zero length) that Verdict's scaled Jacobian is its 1e30
+    /// sentinel rather than a value in [-1, 1].
     std::size_t inverted = 0;
+    /// Over all hexes, a degenerate one counting as 0.
     double min_scaled_jacobian = 0.0;
     double mean_scaled_jacobian = 0.0;
     /// Verdict's hex condition (1 is a cube; larger is worse; huge for inverted hexes).
@@ -25,7 +28,7 @@ struct HexQualityMeasures {
 HexQualityMeasures measure_hex_quality(const HexMesh& mesh);
 HexQualityMeasures measure_hex_quality(const HexMesh& mesh, std::span<const Cell> cells);
 
-/// The live cells with hex_jacobian <= 0, in index order.
+/// The live cells counted in HexQualityMeasures::inverted, in index order.
 std::vector<Cell> inverted_cells(const HexMesh& mesh);
 
 }  // namespace hexsheet

@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,7 +74,10 @@ struct OptimizeOptions {
     /// Also try a start from Laplacian smoothing (of the movable vertices only) and begin from
     /// whichever of it and the input has fewer inverted hexes, then the higher minimum scaled
     /// Jacobian. Cheap (a few dozen sweeps) and often untangles perturbed meshes outright.
-    bool smoothing_start = true;
+    /// Unset: on for untangle(), off for optimize(), where a Laplacian start can leave corners so
+    /// close to degenerate that the barrier phase stalls (the ball-mapped grid of
+    /// docs/benchmarks.md ends at mean scaled Jacobian 0.80 from it, 0.96 without).
+    std::optional<bool> smoothing_start;
     /// Progress lines on stderr (phase, iteration, objective, inverted) at most once a second.
     bool progress = false;
 };
