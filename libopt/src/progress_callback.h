@@ -26,6 +26,21 @@ private:
     std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
+/// Ceres' termination in our words (defined below).
+inline std::string termination_words(bool converged, bool failed, const std::string& message);
+
+/// Iterations, costs and termination of a Ceres summary (Solver::Summary or
+/// GradientProblemSolver::Summary: the fields have the same names).
+template <typename CeresSummary, typename Outcome>
+void fill_outcome(const CeresSummary& summary, Outcome& out) {
+    out.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
+    out.initial_cost = summary.initial_cost;
+    out.final_cost = summary.final_cost;
+    out.termination = termination_words(summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS,
+                                        summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE,
+                                        summary.message);
+}
+
 /// Ceres' termination in our words.
 inline std::string termination_words(bool converged, bool failed, const std::string& message) {
     if (converged) return "converged";

@@ -68,12 +68,7 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
     ceres::GradientProblemSolver::Summary summary;
     ceres::Solve(options, *problem, x.data(), &summary);
     if (settings.progress) std::fprintf(stderr, "  %s: %s\n", settings.phase.c_str(), summary.message.c_str());
-    out.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-    out.initial_cost = summary.initial_cost;
-    out.final_cost = summary.final_cost;
-    out.termination = termination_words(summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS,
-                                        summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE,
-                                        summary.message);
+    fill_outcome(summary, out);
     return out;
 }
 

@@ -167,12 +167,7 @@ SolveOutcome solve_trust_region(const HexObjective& objective, const VertexConst
     if (settings.progress) std::fprintf(stderr, "  %s: %s\n", settings.phase.c_str(), summary.message.c_str());
     for (std::size_t i = 0; i < movable.size(); ++i)
         for (std::size_t c = 0; c < 3; ++c) x[3 * i + c] = coords[3 * static_cast<std::size_t>(movable[i].idx()) + c];
-    out.iterations = summary.iterations.empty() ? 0 : static_cast<int>(summary.iterations.size()) - 1;
-    out.initial_cost = summary.initial_cost;
-    out.final_cost = summary.final_cost;
-    out.termination = termination_words(summary.termination_type == ceres::CONVERGENCE || summary.termination_type == ceres::USER_SUCCESS,
-                                        summary.termination_type == ceres::FAILURE || summary.termination_type == ceres::USER_FAILURE,
-                                        summary.message);
+    fill_outcome(summary, out);
     return out;
 }
 

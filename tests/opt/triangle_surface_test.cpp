@@ -8,17 +8,13 @@
 #include <limits>
 #include <thread>
 
+#include "opt/opt_test_support.h"
 #include "hexsheet/hex/grid.h"
 #include "hexsheet/opt/triangle_surface.h"
 
 namespace hexsheet {
 namespace {
 
-void expect_vec_near(const Vec3& a, const Vec3& b, double tolerance = 1e-12) {
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 // The unit square in z = 0, counter-clockwise seen from +z: triangle 0 below the diagonal y = x,
 // triangle 1 above it.

@@ -4,17 +4,13 @@
 
 #include <cmath>
 
+#include "opt/opt_test_support.h"
 #include "hexsheet/hex/grid.h"
 #include "hexsheet/opt/vertex_constraints.h"
 
 namespace hexsheet {
 namespace {
 
-void expect_vec_near(const Vec3& a, const Vec3& b, double tolerance = 1e-12) {
-    EXPECT_NEAR(a.x, b.x, tolerance);
-    EXPECT_NEAR(a.y, b.y, tolerance);
-    EXPECT_NEAR(a.z, b.z, tolerance);
-}
 
 // Vertex (i, j, k) of make_grid(n, n, n).
 Vertex grid_vertex(int n, int i, int j, int k) { return Vertex(i + (n + 1) * (j + (n + 1) * k)); }
