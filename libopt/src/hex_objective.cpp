@@ -13,7 +13,9 @@ namespace {
 
 bool invert3(const std::array<double, 9>& w, std::array<double, 9>& out) {
     const double det = w[0] * (w[4] * w[8] - w[5] * w[7]) - w[1] * (w[3] * w[8] - w[5] * w[6]) + w[2] * (w[3] * w[7] - w[4] * w[6]);
-    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    // Singular or left-handed targets are refused: a mirrored W would make every valid corner
+    // look inverted.
+    if (!(det > 0.0) || !std::isfinite(det)) return false;
     const double s = 1.0 / det;
     out = {(w[4] * w[8] - w[5] * w[7]) * s, (w[2] * w[7] - w[1] * w[8]) * s, (w[1] * w[5] - w[2] * w[4]) * s,
            (w[5] * w[6] - w[3] * w[8]) * s, (w[0] * w[8] - w[2] * w[6]) * s, (w[2] * w[3] - w[0] * w[5]) * s,
@@ -49,7 +51,8 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
         target_inverse_.resize(cells_.size());
         for (std::size_t i = 0; i < cells_.size(); ++i)
             if (!invert3(targets[static_cast<std::size_t>(cells_[i].idx())], target_inverse_[i]))
-                throw std::invalid_argument("optimize: the target matrix of cell " + std::to_string(cells_[i].idx()) + " is singular");
+                throw std::invalid_argument("optimize: the target matrix of cell " + std::to_string(cells_[i].idx()) +
+                                            " is singular or left-handed (its determinant must be positive)");
     }
 }
 
@@ -112,7 +115,7 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         double* block_gradient = block == 0 ? gradient : acc.gradient.data();
         const std::size_t first = cells_.size() * block / blocks;
         const std::size_t last = cells_.size() * (block + 1) / blocks;
-        // Locals, not the accumulator's fields: the accumulators of two blocks share cache lines.
+        // Locals in the loop, written to the accumulator once at the end.
         double sum = 0.0;
         double min_det = std::numeric_limits<double>::infinity();
         std::size_t nonpositive = 0;

@@ -60,8 +60,8 @@ public:
     /// propagate (the solvers treat them as failed evaluations).
     double evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats = nullptr) const;
 
-    /// The 9 vertex indices (into the variable/constant layout) of one term: used by the
-    /// trust-region solver to build residual blocks.
+    /// The 8 vertex slots of one cell of the objective: used by the trust-region solver to build
+    /// residual blocks.
     std::array<std::int32_t, 8> cell_slots(std::size_t cell_index) const {
         std::array<std::int32_t, 8> s{};
         const auto& cv = mesh_.cell_vertices(cells_[cell_index]);
@@ -89,8 +89,8 @@ private:
     std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets
     double length_scale_ = 1.0;
     int threads_ = 0;
-    // Built once: a task arena of the requested size and per-thread accumulators, so an
-    // evaluation allocates nothing.
+    // A task arena of the requested size, built once, and one accumulator per block of cells
+    // (its gradient buffer allocated by the first evaluation with a gradient, then reused).
     std::unique_ptr<tbb::task_arena> arena_;
     mutable std::vector<Accumulator> chunks_;  // one per block of cells (see evaluate)
 };

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "hex_objective.h"
 #include "hexsheet/hex/quality_hex.h"
@@ -43,7 +44,7 @@ Selection select(const HexMesh& mesh, const VertexConstraints& constraints, cons
             const auto p = mesh.cell_points(c);
             const double sj = hex_scaled_jacobian(p);
             // Inverted, degenerate (Verdict's 1e30 sentinel) or below the threshold.
-            if (hex_jacobian(p) <= 0.0 || !(sj <= 1.0) || sj < options.local_threshold) {
+            if (hex_jacobian(p) <= 0.0 || !(sj <= 1.0 + 1e-9) || sj < options.local_threshold) {
                 in_region[static_cast<std::size_t>(c.idx())] = 1;
                 frontier.push_back(c);
             }
@@ -112,6 +113,9 @@ public:
             return Error{ErrorCode::invalid, "optimize: the constraints were made for a mesh with " + std::to_string(constraints_.roles().size()) +
                                                  " vertex slots, this mesh has " + std::to_string(mesh_.vertex_slots())};
         if (mesh_.cell_count() == 0) return Error{ErrorCode::invalid, "optimize: the mesh has no cells"};
+        if (!options_.targets.empty() && options_.targets.size() != mesh_.cell_slots())
+            throw std::invalid_argument("optimize: targets must hold one matrix per cell slot (" + std::to_string(mesh_.cell_slots()) + "), got " +
+                                        std::to_string(options_.targets.size()));
         for (Vertex v : mesh_.vertices()) {
             const Vec3& p = mesh_.position(v);
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
@@ -143,6 +147,11 @@ public:
         best_ = input;
         latest_ = input;
         std::vector<double> x = *input.x;
+        const TermSettings shape_terms = shape_settings(options_.objective);
+        const TermKind shape_kind = shape_terms.kind;
+        opt_detail::EvaluationStats stats;
+        const double shape_before = objective.evaluate(x.data(), nullptr, shape_terms, &stats);
+        summary_.objective_before = stats.nonpositive == 0 ? shape_before : std::numeric_limits<double>::quiet_NaN();
         // Untangling alone leaves an untangled input as it is; optimising may start anywhere.
         bool smoothed = false;
         if (options_.smoothing_start.value_or(!shape_phase) && (shape_phase || input.inverted > 0)) {
@@ -152,11 +161,7 @@ public:
                 std::fprintf(stderr, "  start: Laplacian smoothing (%zu inverted, min scaled Jacobian %.4g)\n", best_.inverted, best_.min_scaled_jacobian);
             summary_.untangle_seconds += seconds_since(t0);
         }
-        const TermSettings shape_terms = shape_settings(options_.objective);
-        const TermKind shape_kind = shape_terms.kind;
-        opt_detail::EvaluationStats stats;
-        const double shape_before = objective.evaluate(x.data(), nullptr, shape_terms, &stats);
-        summary_.objective_before = stats.nonpositive == 0 ? shape_before : std::numeric_limits<double>::quiet_NaN();
+        objective.evaluate(x.data(), nullptr, shape_terms, &stats);  // the start's state
 
         std::string termination;
         double eps = shape_eps;
@@ -250,9 +255,10 @@ private:
         return s;
     }
 
-    /// A solve that restarts L-BFGS (fresh curvature memory) when it stops on a line-search
-    /// failure or a stalled step while the objective still falls, until the iterations run out or
-    /// a whole restart gains less than the function tolerance.
+    /// A solve that restarts L-BFGS (fresh curvature memory) when it stops on a stalled step (the
+    /// function or parameter tolerance) while the objective still falls, until the iterations run
+    /// out or a whole restart gains less than 1000 x the function tolerance. A line-search failure
+    /// ends the phase ("no progress").
     SolveOutcome solve_with_restarts(const HexObjective& objective, std::vector<double>& x, const std::string& phase, const TermSettings& terms,
                                      int max_iterations) {
         SolveOutcome total;
@@ -271,6 +277,7 @@ private:
             if (options_.solver != SolverKind::lbfgs || o.termination != "converged" || gain < 1e3 * options_.function_tolerance || out_of_time()) break;
         }
         if (left <= 0 && total.termination == "converged") total.termination = "iteration limit";
+        if (total.termination.rfind("failed", 0) == 0) total.termination = "no progress";
         return total;
     }
 
@@ -305,7 +312,7 @@ private:
         sj.reserve(objective.cells().size());
         for (Cell c : objective.cells()) {
             const double v = hex_scaled_jacobian(mesh_.cell_points(c));
-            sj.push_back(v <= 1.0 ? v : 0.0);  // a degenerate hex (1e30) is among the worst
+            sj.push_back(v <= 1.0 + 1e-9 ? v : 0.0);  // a degenerate hex (1e30) is among the worst
         }
         const std::size_t k = sj.size() / 100;
         std::nth_element(sj.begin(), sj.begin() + static_cast<std::ptrdiff_t>(k), sj.end());

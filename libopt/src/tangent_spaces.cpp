@@ -95,7 +95,8 @@ bool VertexManifold::MinusJacobian(const double* x, double* jacobian) const {
 }
 
 MovableVerticesManifold::MovableVerticesManifold(const VertexConstraints& constraints, std::vector<Vertex> movable, double scale, int threads)
-    : constraints_(constraints), movable_(std::move(movable)), scale_(scale), threads_(threads) {
+    : constraints_(constraints), movable_(std::move(movable)), scale_(scale), threads_(threads),
+      arena_(std::make_unique<tbb::task_arena>(threads > 0 ? threads : tbb::this_task_arena::max_concurrency())) {
     tangent_offset_.reserve(movable_.size() + 1);
     for (Vertex v : movable_) {
         tangent_offset_.push_back(tangent_);
@@ -123,10 +124,8 @@ const TangentBasis& MovableVerticesManifold::basis(std::size_t i, const double* 
 }
 
 bool MovableVerticesManifold::Plus(const double* x, const double* delta, double* out) const {
-    const int threads = threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency();
-    tbb::task_arena arena(threads);
     std::atomic<bool> ok{true};
-    arena.execute([&] {
+    arena_->execute([&] {
         tbb::parallel_for(std::size_t{0}, movable_.size(), [&](std::size_t i) {
             const Vertex v = movable_[i];
             const VertexRole role = constraints_.role(v);

@@ -5,6 +5,9 @@
 #pragma once
 
 #include <ceres/manifold.h>
+#include <tbb/task_arena.h>
+
+#include <memory>
 
 #include <vector>
 
@@ -65,6 +68,7 @@ private:
     int tangent_ = 0;
     double scale_ = 1.0;
     int threads_ = 0;
+    std::unique_ptr<tbb::task_arena> arena_;
     // Two cached bases per vertex: at the last point a basis was asked for (the line search's
     // base point) and at the last point Plus produced (the next gradient's point).
     mutable std::vector<Vec3> base_at_, output_at_;

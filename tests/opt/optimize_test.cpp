@@ -154,18 +154,10 @@ TEST_P(OptimizeScale, ScaledMeshIsUntangledAndImproved) {
     EXPECT_TRUE(all_finite(mesh));
 }
 
-// BUG (libopt, not fixed here): optimize.h promises "results do not change when a mesh is
-// scaled", but they do. pillowed_ball(8, 0.3), fixed boundary, threads = 1 (deterministic: two
-// unscaled runs agree to the bit): after-min scaled Jacobian 0.550410 unscaled, 0.559007 scaled
-// by 1000, 0.557615 by 1024 (a power of two, so the normalised terms are bit-identical and only
-// the solver sees a different scale), 0.550521 by 1e-3; with smoothing_start = false and
-// polish_iterations = 0 the x1000 run ends at 0.0714 against 0.5504 (its untangle round 1 stops
-// on the function tolerance with 11 terms still not positive, and the shape phase's line search
-// fails). The determinants are normalised by the mean edge length, but the solver variables are
-// the raw coordinates: the gradient scales as 1/L and the L-BFGS line search's first step and
-// the absolute gradient tolerance (1e-4 x function_tolerance) do not. Solving in normalised
-// coordinates (x / length_scale) would make runs scale invariant.
-// Disabled until that is fixed; it fails by ~1e-2 at x1000.
+// Regression (found by this test): the solver variables were raw coordinates, so the L-BFGS
+// first step and its absolute tolerances changed with the mesh's units (x1000 ended at min 0.559
+// against 0.550, and at 0.071 without the smoothing start and polish). They are now in units of
+// the mean edge length.
 TEST_P(OptimizeScale, ScaledMeshGivesTheSameQuality) {
     const HexMesh input = cases::pillowed_ball(8, 0.3);
     OptimizeOptions options;
@@ -535,6 +527,14 @@ TEST(OptimizeTargets, WrongSizeOrSingularTargetsThrow) {
     options.targets.assign(mesh.cell_slots(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
     options.targets[5] = {1, 0, 0, 0, 0, 0, 0, 0, 1};
     EXPECT_THROW((void)optimize(mesh, constraints, options), std::invalid_argument);
+    options.targets[5] = {-1, 0, 0, 0, 1, 0, 0, 0, 1};  // left-handed: every corner would look inverted
+    EXPECT_THROW((void)optimize(mesh, constraints, options), std::invalid_argument);
+    // Checked up front, even when nothing would move.
+    HexMesh held = cases::perturbed_grid(2, 0.0);
+    OptimizeOptions wrong;
+    wrong.targets.assign(held.cell_slots() + 3, {1, 0, 0, 0, 1, 0, 0, 0, 1});
+    const VertexConstraints all_fixed = fixed_boundary(held);
+    EXPECT_THROW((void)optimize(held, all_fixed, wrong), std::invalid_argument);
     EXPECT_EQ(largest_move(mesh, before), 0.0) << "a refused run leaves the mesh alone";
 }
 
@@ -554,16 +554,9 @@ TEST(OptimizeTargets, IdentityTargetsGiveTheSameResultAsNone) {
 // similarity, which the shape terms cannot see), so its x edges end twice as long as its y and
 // z edges. Started from a sheared hex so the result is a real improvement of the scaled Jacobian.
 //
-// BUG (libopt, not fixed here): optimize.h says the terms judge A W^-1 "so W is the shape a
-// corner should have", but the same W is applied to every corner in that corner's own column
-// order (hex_tables::corner_neighbors: corner 0 has columns (+x, +y, +z), corner 1 (+y, -x, +z),
-// corner 4 (+y, +x, -z), ...), so column 0 is an x edge at corners 0, 2, 5, 7 and a y edge at
-// corners 1, 3, 4, 6. W = diag(2, 1, 1) then asks half the corners for long x edges and half
-// for long y edges, and no hex satisfies it: this run ends with x/y = 1.069 and x/z = 1.309
-// (expected 2 and 2); the 2 x 1 x 1 box itself is not a minimum. Only the centre term reads W in
-// the hex's (x, y, z) frame. Mapping W into each corner's frame (W_t = P_t W P_t^T with P_t the
-// corner's signed permutation) would give the documented meaning.
-// Disabled until that is fixed.
+// Regression (found by this test): the same W was applied to every corner in that corner's own
+// column order, so W = diag(2, 1, 1) asked half the corners for long x edges and half for long y
+// edges (the run ended at x/y = 1.069, x/z = 1.309). Each corner now uses P_t^T W^-1.
 TEST(OptimizeTargets, StretchedTargetStretchesAFreeHex) {
     HexMesh mesh = single_hex();
     mesh.set_position(Vertex(6), Vec3{1.2, 1.1, 0.9});

@@ -2,7 +2,7 @@
 //
 // Quality is judged at the 9 Jacobians Verdict uses per hex: the 8 corner matrices
 // A = [p_a - p_k, p_b - p_k, p_c - p_k] (the corner's three neighbours, right-handed) and the
-// centre's principal axes. Each gives one term; the objective is their sum:
+// centre's principal axes. Each gives one term; the objective is their mean:
 //   condition   |A|_F |adj A|_F / (3 chi(det A))             (= |A|_F |A^-1|_F / 3 when valid)
 //   mean_ratio  |A|_F^2 / (3 chi(det A)^(2/3))               (= 1 / mean ratio when valid)
 //   scaled_jacobian |a0| |a1| |a2| / chi(det A)               (= 1 / corner scaled Jacobian)
@@ -16,7 +16,8 @@
 // Two Ceres configurations: line-search L-BFGS over one gradient problem (the default: memory
 // O(vertices), threaded evaluation), and trust-region Levenberg-Marquardt with sparse Cholesky
 // (SuiteSparse) over one AutoDiff residual block per term, which converges in fewer iterations on
-// small meshes and needs more memory. Fixed vertices are constants; surface and curve vertices
+// small meshes and needs more memory. The trust region minimises the squared excess (f - 1)^2
+// of the terms and ignores the polish powers. Fixed vertices are constants; surface and curve vertices
 // move in their tangent spaces and are projected back after every step (a Ceres manifold).
 #pragma once
 
@@ -36,7 +37,7 @@ namespace hexsheet {
 enum class ShapeObjective {
     condition,        ///< |A|_F |A^-1|_F / 3 per term
     mean_ratio,       ///< 1 / (3 det(A)^(2/3) / |A|_F^2) per term
-    scaled_jacobian,  ///< |a0| |a1| |a2| / det A per term: the inverse of Verdict's corner scaled Jacobian
+    scaled_jacobian,  ///< |a0| |a1| |a2| / det A per term (the inverse of Verdict's corner scaled Jacobian) plus 0.1 x the mean-ratio term, which stops edges shrinking to nothing (the scaled Jacobian ignores lengths)
 };
 enum class UntangleObjective { regularized, knupp };
 enum class SolverKind { lbfgs, trust_region };
@@ -86,20 +87,21 @@ struct OptimizeOptions {
 struct OptimizeSummary {
     HexQualityMeasures before;
     HexQualityMeasures after;
-    std::size_t free_vertices = 0;   ///< vertices moved in space
+    std::size_t free_vertices = 0;   ///< vertices free to move in space (in the whole mesh, not only the local region)
     std::size_t surface_vertices = 0;///< vertices sliding on the surface
     std::size_t curve_vertices = 0;  ///< vertices sliding along feature curves
     std::size_t fixed_vertices = 0;
     std::size_t optimized_cells = 0; ///< hexes whose terms were in the objective
     int untangle_rounds = 0;
     int iterations = 0;              ///< solver iterations over all phases
-    double objective_before = 0.0;   ///< the shape objective (sum over terms; NaN if tangled)
+    double objective_before = 0.0;   ///< the shape objective of the input (mean over terms; NaN if tangled)
     double objective_after = 0.0;
     double untangle_seconds = 0.0;
     double shape_seconds = 0.0;
     double total_seconds = 0.0;
-    /// Why the run stopped: "converged", "iteration limit", "time limit", "no progress",
-    /// "nothing to do", "kept input" (the result would have been worse than the input).
+    /// Why the run stopped: "converged", "iteration limit", "time limit", "no progress" (a line
+    /// search failed), "nothing to do", "kept input" (the result would have been worse than the
+    /// input), "failed: non-finite positions" (a solve produced NaN; the best state is kept).
     std::string termination;
     /// Cells still inverted at the end (empty when untangled), in index order.
     std::vector<Cell> still_inverted;
@@ -109,10 +111,13 @@ struct OptimizeSummary {
 
 /// Untangles: moves the vertices the constraints allow until no hex has a non-positive Jacobian,
 /// or the schedule runs out. A mesh with no inverted hex is left as it is ("nothing to do").
-/// Never makes the mesh worse: the state with the fewest inverted hexes (then the higher minimum
-/// scaled Jacobian) is kept. The result never holds NaN.
+/// Never makes the mesh worse: the result is the last state with the fewest inverted hexes seen
+/// that is no worse than the input (see optimize()). The result never holds NaN.
 /// Errors (ErrorCode::invalid): constraints built for another mesh (sizes differ), a mesh with no
-/// cells. A mesh that cannot be fully untangled is not an error: see summary.still_inverted.
+/// cells, a non-finite coordinate. A mesh that cannot be fully untangled is not an error: see
+/// summary.still_inverted. Throws std::invalid_argument (a precondition, before anything moves)
+/// when options.targets is not empty and does not hold one matrix per cell slot, or holds a
+/// singular or left-handed one.
 Result<OptimizeSummary> untangle(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
 
 /// Untangles when needed, then minimises the shape objective, then polishes (see
