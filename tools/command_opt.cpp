@@ -132,6 +132,19 @@ void add_solver_options(CLI::App& command, SolverOptions& o) {
     command.add_option("--threads", o.threads, "Threads (0: all)")->check(CLI::NonNegativeNumber)->capture_default_str();
 }
 
+/// What untangle and optimize share: read the mesh, make the constraints, run, write, report.
+void run_optimizer(const std::string& operation, const std::string& doing, const std::string& detail, const std::string& input, const std::string& output,
+                   const BoundaryOptions& boundary, const OptimizeOptions& options, const WriteOptions& write, bool json) {
+    ImportedMesh imported = load_mesh(input);
+    HexMesh& mesh = imported.mesh;
+    Constraints c = make_cli_constraints(mesh, boundary);
+    progress(doing + " " + std::to_string(mesh.cell_count()) + " hexes" + detail);
+    auto summary = operation == "untangle" ? untangle(mesh, c.constraints, options) : optimize(mesh, c.constraints, options);
+    if (!summary) throw Failure{exit_failed, summary.error().message};
+    write_result(mesh, output, write);
+    report_optimize(operation, *summary, output, json);
+}
+
 void apply_solver_options(const SolverOptions& in, OptimizeOptions& out) {
     out.solver = in.solver == "trust-region" ? SolverKind::trust_region : SolverKind::lbfgs;
     out.linear_solver = in.linear_solver == "cg" ? TrustRegionLinearSolver::conjugate_gradients : TrustRegionLinearSolver::sparse_cholesky;
@@ -155,17 +168,10 @@ void register_untangle(CLI::App& app) {
     command->add_flag("--json", options->json, "Print a JSON summary");
     add_write_options(*command, options->write);
     command->callback([options]() {
-        ImportedMesh imported = load_mesh(options->input);
-        HexMesh& mesh = imported.mesh;
-        Constraints c = make_cli_constraints(mesh, options->boundary);
         OptimizeOptions oo;
         apply_solver_options(options->solver, oo);
         oo.max_untangle_rounds = options->rounds;
-        progress("untangling " + std::to_string(mesh.cell_count()) + " hexes");
-        auto summary = untangle(mesh, c.constraints, oo);
-        if (!summary) throw Failure{exit_failed, summary.error().message};
-        write_result(mesh, options->output, options->write);
-        report_optimize("untangle", *summary, options->output, options->json);
+        run_optimizer("untangle", "untangling", "", options->input, options->output, options->boundary, oo, options->write, options->json);
     });
 }
 
@@ -196,9 +202,6 @@ void register_optimize(CLI::App& app) {
     command->add_flag("--json", options->json, "Print a JSON summary");
     add_write_options(*command, options->write);
     command->callback([options]() {
-        ImportedMesh imported = load_mesh(options->input);
-        HexMesh& mesh = imported.mesh;
-        Constraints c = make_cli_constraints(mesh, options->boundary);
         OptimizeOptions oo;
         apply_solver_options(options->solver, oo);
         oo.objective = options->objective == "condition"         ? ShapeObjective::condition
@@ -208,11 +211,8 @@ void register_optimize(CLI::App& app) {
         oo.rings = options->rings;
         oo.max_iterations = options->iterations;
         oo.polish_iterations = options->polish;
-        progress("optimising " + std::to_string(mesh.cell_count()) + " hexes (" + options->objective + ")");
-        auto summary = optimize(mesh, c.constraints, oo);
-        if (!summary) throw Failure{exit_failed, summary.error().message};
-        write_result(mesh, options->output, options->write);
-        report_optimize("optimize", *summary, options->output, options->json);
+        run_optimizer("optimize", "optimising", " (" + options->objective + ")", options->input, options->output, options->boundary, oo,
+                      options->write, options->json);
     });
 }
 
