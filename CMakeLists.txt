@@ -37,11 +37,10 @@ add_library(hexsheet_warnings INTERFACE)
 target_compile_options(hexsheet_warnings INTERFACE -Wall -Wextra -Wpedantic)
 
 add_subdirectory(libhex)
+# The fuzz build needs only libhex's readers.
 if(NOT HEXSHEET_BUILD_FUZZ)
   add_subdirectory(libopt)
-endif()
-add_subdirectory(libsheet)
-if(NOT HEXSHEET_BUILD_FUZZ)
+  add_subdirectory(libsheet)
   add_subdirectory(tools)
 endif()
 
