@@ -21,6 +21,8 @@ target_link_libraries(tools_tests PRIVATE GTest::gtest_main nlohmann_json::nlohm
 target_compile_definitions(tools_tests PRIVATE
   HEXSHEET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" HEXSHEET_BINARY_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(tools_tests hexsheet)
+target_sources(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/svg_histogram.cpp)
+target_include_directories(tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools)
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXSHEET_CLI=$<TARGET_FILE:hexsheet>")
 
 # The installed package works with find_package(hexsheet) from a separate project.
