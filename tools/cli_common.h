@@ -80,5 +80,6 @@ void register_doublets(CLI::App& app);
 void register_untangle(CLI::App& app);
 void register_optimize(CLI::App& app);
 void register_smooth(CLI::App& app);
+void register_mesh(CLI::App& app);
 
 }  // namespace hexsheet::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     app.add_flag("-q,--quiet", global_options().quiet, "No progress messages on stderr");
     app.require_subcommand(1);
     app.fallthrough();
+    register_mesh(app);
     register_info(app);
     register_check(app);
     register_quality(app);

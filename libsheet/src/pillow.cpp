@@ -33,6 +33,7 @@ Result<PillowReport> pillow(HexMesh& mesh, std::span<const Cell> set, const Pill
             Vertex copy = mesh.add_vertex(p + options.fraction * (centre / static_cast<double>(count) - p));
             copy_of.emplace(v.idx(), copy);
             report.new_vertices.push_back(copy);
+            report.copied_from.push_back(v);
         }
     auto copied = [&](Vertex v) {
         auto it = copy_of.find(v.idx());

@@ -24,6 +24,7 @@ struct PillowOptions {
 struct PillowReport {
     std::vector<Cell> new_hexes;      ///< the inserted sheet, one hex per boundary quad of the set
     std::vector<Vertex> new_vertices; ///< one per vertex of the set's boundary
+    std::vector<Vertex> copied_from;  ///< copied_from[i]: the boundary vertex new_vertices[i] copies
     /// The set's hexes, rebuilt on the new vertices: (old handle, now deleted; new handle).
     std::vector<std::pair<Cell, Cell>> rebuilt;
     /// An edge of the new sheet (old boundary vertex → its copy), e.g. for extract_sheet.

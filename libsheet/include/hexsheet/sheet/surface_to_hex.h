@@ -1,0 +1,114 @@
+// The surface -> hex pipeline (Shepherd & Johnson 2007, sections 3 and 4, done per hex): a closed
+// triangle surface in, a conformal all-hex mesh of its inside out.
+//
+//   diagnose  the surface: closed, manifold, oriented, self-intersecting, inside out (flipped)
+//   grid      a background grid of cubes 5 % larger than the bounding box (or a given hex mesh)
+//   classify  each hex by the generalised winding number of its centre (or the other rules)
+//   repair    the interface until it is a 2-manifold (no hexes touching along an edge or a node)
+//   sheets    cut away the outside and pillow the solid (one sheet), or pillow both sides
+//   place     the interface nodes on the surface (closest points)
+//   optimize  untangle and shape-optimise with the boundary nodes sliding on the surface
+//   volume    move the boundary nodes off the surface by a share of the chord gap to keep the volume
+//   measure   quality, volumes and the two-sided Hausdorff distance
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hexsheet/hex/mesh.h"
+#include "hexsheet/hex/result.h"
+#include "hexsheet/opt/hex_quality_measures.h"
+#include "hexsheet/opt/optimize.h"
+#include "hexsheet/opt/triangle_surface.h"
+#include "hexsheet/sheet/classify_cells.h"
+#include "hexsheet/sheet/surface_diagnosis.h"
+#include "hexsheet/sheet/surface_fidelity.h"
+
+namespace hexsheet {
+
+enum class KeepSides {
+    inside,  ///< a solid mesh of the inside (material 1)
+    both,    ///< the whole background mesh, inside material 1 and outside material 2, conformal at the surface
+};
+
+struct SurfaceToHexOptions {
+    /// Edge length of the background cubes; 0: sized from target_hexes.
+    double size = 0.0;
+    /// With size 0: about this many hexes in the result (inside side).
+    std::size_t target_hexes = 30000;
+    /// Instead of a grid, this hex mesh (copied) is the background.
+    const HexMesh* background = nullptr;
+    GroupRule group = GroupRule::winding;
+    KeepSides keep = KeepSides::inside;
+    /// Boundary edges sharper than this (degrees from flat) become feature curves the optimiser
+    /// slides nodes along. 0 (the default): every boundary node slides on the surface; sharp-feature
+    /// capture is not done yet.
+    double feature_angle_degrees = 0.0;
+    /// Run the optimiser (untangle + shape); off leaves the projected mesh as it is.
+    bool optimize = true;
+    /// The optimiser's settings (threads and progress are taken from here).
+    OptimizeOptions optimizer;
+    /// After optimising, move the boundary nodes along their normals by a common share of the gap
+    /// between their faces and the surface so the volume matches the surface's (the faces are chords
+    /// of a curved surface: without this a convex model loses about the mean sagitta times its area).
+    bool correct_volume = true;
+    /// Test the surface for self-intersections (CGAL; about a second per 100k triangles).
+    bool check_self_intersections = true;
+    int threads = 0;
+    /// Receives progress lines ("classify: 412,344 hexes ..."); may be empty.
+    std::function<void(std::string_view)> progress;
+};
+
+/// One stage's wall-clock time and the peak resident memory of the process during it.
+struct StageReport {
+    std::string name;
+    double seconds = 0.0;
+    std::size_t peak_rss_bytes = 0;  ///< 0 when the platform cannot tell
+    std::string detail;
+};
+
+struct SurfaceToHexReport {
+    SurfaceDiagnosis diagnosis;
+    std::vector<std::string> notes;  ///< what the pipeline assumed or did about the input
+    bool flipped = false;            ///< the surface was inside out and was meshed reversed
+    double size = 0.0;               ///< background cell size (mean edge length of a given background)
+    std::size_t background_hexes = 0;
+    std::size_t crossed_hexes = 0;
+    std::size_t inside_hexes = 0;    ///< after classification, before repair
+    std::size_t repair_added = 0, repair_removed = 0;
+    std::size_t placed_inverted = 0; ///< inverted hexes after placing the nodes, before optimising
+    std::size_t hexes = 0;           ///< in the result
+    std::size_t solid_hexes = 0;     ///< material 1
+    HexQualityMeasures quality;      ///< of the result (all its hexes)
+    double acceptable_share = 0.0;   ///< share of hexes with scaled Jacobian in Verdict's [0.5, 1]
+    SurfaceFidelity fidelity;        ///< material 1 against the surface
+    /// The boundary of material 1: its connected quad surfaces and their total genus (compare with
+    /// the surface's: a tunnel thinner than the cells closes).
+    std::size_t boundary_components = 0;
+    int boundary_genus = 0;
+    double volume_correction_scale = 0.0;  ///< share of the face gaps the boundary nodes moved by (0: not applied)
+    double volume_correction_offset = 0.0; ///< the largest such move
+    std::size_t released_nodes = 0;  ///< surface nodes let off the surface to untangle (see the optimize stage)
+    std::optional<OptimizeSummary> optimizer;
+    std::vector<StageReport> stages;
+    double total_seconds = 0.0;
+    std::size_t peak_rss_bytes = 0;
+};
+
+struct SurfaceToHexResult {
+    /// Cell properties "material" (int: 1 inside, 2 outside) and "scaled_jacobian" (double).
+    HexMesh mesh;
+    SurfaceToHexReport report;
+};
+
+/// Runs the pipeline. Errors (ErrorCode::invalid) say why the surface cannot be meshed: no
+/// triangles, nothing enclosed at this size, a background grid too large, an interface that could
+/// not be made manifold. A mesh that stays tangled is not an error: see
+/// report.quality.inverted (the caller decides; the command exits 1).
+Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options = {});
+
+}  // namespace hexsheet

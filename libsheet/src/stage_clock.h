@@ -1,0 +1,46 @@
+// Wall-clock time and peak resident memory of one pipeline stage (Linux: VmHWM of
+// /proc/self/status, reset through /proc/self/clear_refs; elsewhere 0).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <fstream>
+#include <string>
+
+#include "hexsheet/sheet/surface_to_hex.h"
+
+namespace hexsheet::detail {
+
+/// Peak resident set size of the process since the last reset_peak_rss(), bytes (0: unknown).
+inline std::size_t peak_rss_bytes() {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind("VmHWM:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;
+    return 0;
+}
+
+/// Starts a new peak (writing 5 to clear_refs resets VmHWM to the current RSS).
+inline void reset_peak_rss() {
+    std::ofstream clear("/proc/self/clear_refs");
+    if (clear) clear << "5";
+}
+
+class StageClock {
+public:
+    explicit StageClock(std::string name) : name_(std::move(name)), start_(std::chrono::steady_clock::now()) { reset_peak_rss(); }
+    StageReport finish(std::string detail = {}) const {
+        StageReport r;
+        r.name = name_;
+        r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        r.peak_rss_bytes = peak_rss_bytes();
+        r.detail = std::move(detail);
+        return r;
+    }
+
+private:
+    std::string name_;
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace hexsheet::detail

@@ -1,0 +1,434 @@
+#include "hexsheet/sheet/surface_to_hex.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <functional>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+
+#include "hexsheet/hex/quality_hex.h"
+#include "hexsheet/opt/smooth.h"
+#include "hexsheet/opt/vertex_constraints.h"
+#include <cstdlib>
+#include "hexsheet/sheet/background_grid.h"
+#include "hexsheet/sheet/cut.h"
+#include "hexsheet/sheet/hex_set_boundary.h"
+#include "hexsheet/sheet/manifold_repair.h"
+#include "hexsheet/sheet/pillow.h"
+#include "stage_clock.h"
+#include "volume_correction.h"
+
+namespace hexsheet {
+namespace {
+
+std::string count_text(std::size_t n) {
+    std::string digits = std::to_string(n), out;
+    for (std::size_t i = 0; i < digits.size(); ++i) {
+        if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+        out += digits[i];
+    }
+    return out;
+}
+
+double mean_edge_length(const HexMesh& mesh) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (Edge e : mesh.edges()) {
+        const auto& ab = mesh.edge_vertices(e);
+        sum += length(mesh.position(ab[1]) - mesh.position(ab[0]));
+        ++n;
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+std::vector<Cell> cells_where(const HexMesh& mesh, const std::vector<std::uint8_t>& mask, bool value) {
+    std::vector<Cell> out;
+    for (Cell c : mesh.cells())
+        if ((mask[static_cast<std::size_t>(c.idx())] != 0) == value) out.push_back(c);
+    return out;
+}
+
+// Moves every interface node to its closest point on the surface and its copy in the new sheet
+// (pillow's shrunken node) to `depth` below that point along the surface normal, so the sheet's
+// hexes start with the thickness `depth` wherever the surface is smooth.
+void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std::vector<Vertex>& copies, const TriangleSurface& surface,
+                      double depth) {
+    std::vector<Vec3> placed(nodes.size()), below(nodes.size());
+    tbb::parallel_for(std::size_t{0}, nodes.size(), [&](std::size_t i) {
+        const SurfacePoint q = surface.closest(mesh.position(nodes[i]));
+        placed[i] = q.point;
+        below[i] = squared_length(q.normal) > 0 ? q.point - q.normal * depth : mesh.position(copies[i]);
+    });
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+        mesh.set_position(nodes[i], placed[i]);
+        mesh.set_position(copies[i], below[i]);
+    }
+}
+
+// Removes from `inside` every face-connected component of fewer than max(min_hexes, share x the
+// largest component's) hexes: islands of a few hexes (where a thin part of the model holds a cell
+// centre or two) cannot be given a valid sheet; every node of theirs would land on the surface.
+// Returns the number of hexes removed and of islands.
+std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vector<std::uint8_t>& inside, std::size_t min_hexes, double share) {
+    std::vector<std::int32_t> component(mesh.cell_slots(), -1);
+    std::vector<std::size_t> sizes;
+    std::vector<Cell> stack;
+    for (Cell seed : mesh.cells()) {
+        const std::size_t s = static_cast<std::size_t>(seed.idx());
+        if (!inside[s] || component[s] >= 0) continue;
+        const std::int32_t id = static_cast<std::int32_t>(sizes.size());
+        sizes.push_back(0);
+        component[s] = id;
+        stack.push_back(seed);
+        while (!stack.empty()) {
+            const Cell c = stack.back();
+            stack.pop_back();
+            ++sizes.back();
+            for (Cell n : mesh.cell_neighbors(c)) {
+                if (!n.is_valid()) continue;
+                const std::size_t ns = static_cast<std::size_t>(n.idx());
+                if (inside[ns] && component[ns] < 0) {
+                    component[ns] = id;
+                    stack.push_back(n);
+                }
+            }
+        }
+    }
+    if (sizes.empty()) return {0, 0};
+    const std::size_t largest = *std::max_element(sizes.begin(), sizes.end());
+    const std::size_t keep_from = std::max(min_hexes, static_cast<std::size_t>(share * static_cast<double>(largest)));
+    std::size_t removed = 0, islands = 0;
+    for (std::size_t id = 0; id < sizes.size(); ++id) islands += sizes[id] < keep_from;
+    for (std::size_t s = 0; s < component.size(); ++s)
+        if (component[s] >= 0 && sizes[static_cast<std::size_t>(component[s])] < keep_from) {
+            inside[s] = 0;
+            ++removed;
+        }
+    return {removed, islands};
+}
+
+// Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
+// E = 2F, and chi = 2 - 2 genus per component).
+std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<const Cell> solid) {
+    const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
+    std::unordered_map<std::int32_t, std::int32_t> parent;
+    std::function<std::int32_t(std::int32_t)> find = [&](std::int32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (HalfFace h : boundary.quads) {
+        const auto q = mesh.halfface_vertices(h);
+        for (Vertex v : q) parent.try_emplace(v.idx(), v.idx());
+        for (int i = 1; i < 4; ++i) parent[find(q[i].idx())] = find(q[0].idx());
+    }
+    std::size_t components = 0;
+    for (auto& [v, p] : parent) components += find(v) == v;
+    const long chi = static_cast<long>(parent.size()) - static_cast<long>(boundary.quads.size());  // V - 2F + F
+    return {components, static_cast<int>((2 * static_cast<long>(components) - chi) / 2)};
+}
+
+}  // namespace
+
+Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const SurfaceToHexOptions& options) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto say = [&](const std::string& line) {
+        if (options.progress) options.progress(line);
+    };
+    std::unique_ptr<tbb::global_control> limit;
+    if (options.threads > 0)
+        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.threads));
+    SurfaceToHexResult result;
+    SurfaceToHexReport& report = result.report;
+
+    // --- diagnose ---
+    detail::StageClock clock_diagnose("diagnose");
+    if (input.triangles().empty()) return make_error(ErrorCode::invalid, "the surface has no triangles");
+    report.diagnosis = diagnose_surface(input.points(), input.triangles(), SurfaceDiagnosisOptions{options.check_self_intersections});
+    const SurfaceDiagnosis& diag = report.diagnosis;
+    std::optional<TriangleSurface> flipped;
+    const TriangleSurface* surface = &input;
+    if (diag.degenerate_triangles == diag.triangles) return make_error(ErrorCode::invalid, "every triangle of the surface is degenerate (zero area)");
+    if (diag.signed_volume < 0) {
+        std::vector<std::array<std::int32_t, 3>> triangles(input.triangles().begin(), input.triangles().end());
+        flip_orientation(triangles);
+        auto made = TriangleSurface::from_triangles(std::vector<Vec3>(input.points().begin(), input.points().end()), std::move(triangles));
+        if (!made) return made.error();
+        flipped.emplace(std::move(*made));
+        surface = &*flipped;
+        report.flipped = true;
+        report.notes.push_back("the surface is inside out (signed volume " + std::to_string(diag.signed_volume) + "): meshed with every triangle reversed");
+    }
+    if (!diag.closed())
+        report.notes.push_back("the surface is open (" + count_text(diag.boundary_edges) + " boundary edges in " + count_text(diag.holes) +
+                               " holes): inside is where the generalised winding number exceeds 1/2");
+    if (diag.self_intersecting_pairs > 0)
+        report.notes.push_back("the surface intersects itself (" + count_text(diag.self_intersecting_pairs) +
+                               " triangle pairs): overlapping parts are meshed as their union");
+    const double volume = std::abs(diag.signed_volume);
+    report.stages.push_back(clock_diagnose.finish(count_text(diag.triangles) + " triangles"));
+    say("diagnose: " + count_text(diag.triangles) + " triangles, " + (diag.closed() ? "closed" : "open") + ", " +
+        (diag.manifold() ? "manifold" : "non-manifold"));
+
+    // --- grid ---
+    detail::StageClock clock_grid("grid");
+    HexMesh& mesh = result.mesh;
+    if (options.background) {
+        mesh = *options.background;
+        report.size = mean_edge_length(mesh);
+        if (mesh.cell_count() == 0) return make_error(ErrorCode::invalid, "the background mesh has no hexes");
+    } else {
+        BackgroundGridOptions grid_options;
+        grid_options.size = options.size;
+        grid_options.target_hexes = options.target_hexes;
+        if (options.keep == KeepSides::both && options.size == 0.0) {
+            // The target counts every hex of the result, about the grid's own cells.
+            const Vec3 e = (diag.box_max - diag.box_min) * (1.0 + grid_options.margin);
+            grid_options.size = std::cbrt(e.x * e.y * e.z / static_cast<double>(std::max<std::size_t>(options.target_hexes, 1)));
+        }
+        auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options);
+        if (!grid) return grid.error();
+        report.size = grid->size;
+        mesh = std::move(grid->mesh);
+        say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
+            std::to_string(grid->size));
+    }
+    report.background_hexes = mesh.cell_count();
+    report.stages.push_back(clock_grid.finish(count_text(report.background_hexes) + " hexes"));
+
+    // --- classify ---
+    detail::StageClock clock_classify("classify");
+    const WindingNumber winding(surface->points(), surface->triangles());
+    CellClassification classes = classify_cells(mesh, *surface, winding, options.group, options.threads);
+    report.crossed_hexes = classes.crossed_count;
+    report.inside_hexes = classes.inside_count;
+    report.stages.push_back(clock_classify.finish(count_text(classes.inside_count) + " inside, " + count_text(classes.crossed_count) + " crossed"));
+    say("classify (" + std::string(to_string(options.group)) + "): " + count_text(classes.inside_count) + " of " +
+        count_text(report.background_hexes) + " hexes inside, " + count_text(classes.crossed_count) + " crossed by the surface");
+    if (classes.inside_count == 0)
+        return make_error(ErrorCode::invalid, "no hex of the background lies inside the surface at size " + std::to_string(report.size) +
+                                                  " (the surface is open, flat or thinner than a cell): give a smaller --size or more --cells");
+
+    // --- repair ---
+    detail::StageClock clock_repair("repair");
+    std::vector<std::uint8_t> inside = classes.inside;
+    ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
+    report.repair_added = repair.added;
+    report.repair_removed = repair.removed;
+    if (!repair.manifold())
+        return make_error(ErrorCode::invalid, "the interface could not be made manifold: " + count_text(repair.remaining_edges) +
+                                                  " non-manifold edges and " + count_text(repair.remaining_vertices) + " nodes remain");
+    const auto [island_hexes, islands] = remove_islands(mesh, inside, 27, 0.002);
+    if (islands > 0)
+        report.notes.push_back(count_text(islands) + " island(s) of " + count_text(island_hexes) +
+                               " hexes dropped: parts of the model too thin for cells of size " + std::to_string(report.size));
+    {
+        // The same for pockets of outside hexes (a tunnel closed at both ends leaves one).
+        std::vector<std::uint8_t> outside(inside.size(), 0);
+        for (Cell c : mesh.cells()) outside[static_cast<std::size_t>(c.idx())] = !inside[static_cast<std::size_t>(c.idx())];
+        const auto [pocket_hexes, pockets] = remove_islands(mesh, outside, 27, 0.002);
+        for (Cell c : mesh.cells()) inside[static_cast<std::size_t>(c.idx())] = !outside[static_cast<std::size_t>(c.idx())];
+        if (pockets > 0)
+            report.notes.push_back(count_text(pockets) + " pocket(s) of " + count_text(pocket_hexes) +
+                                   " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
+    }
+    std::vector<Cell> solid = cells_where(mesh, inside, true);
+    if (solid.empty()) return make_error(ErrorCode::invalid, "the manifold repair left no hex inside the surface");
+    report.stages.push_back(clock_repair.finish(count_text(repair.added) + " hexes moved in, " + count_text(repair.removed) + " out"));
+    say("repair: " + count_text(repair.added) + " hexes moved inside, " + count_text(repair.removed) + " outside, in " +
+        std::to_string(repair.rounds) + " rounds");
+
+    // --- sheets ---
+    detail::StageClock clock_sheets("sheets");
+    {
+        Property<Cell, int> material = mesh.add_property<Cell, int>("material", 2);
+        for (Cell c : solid) material[c] = 1;
+    }
+    std::vector<Vertex> interface_nodes, inner_copies;
+    if (options.keep == KeepSides::inside) {
+        std::vector<Cell> outside = cells_where(mesh, inside, false);
+        cut(mesh, outside, CutOptions{true});
+        std::vector<Cell> all(mesh.cells().begin(), mesh.cells().end());
+        auto pillowed = pillow(mesh, all);
+        if (!pillowed) return pillowed.error();
+        interface_nodes = pillowed->copied_from;
+        inner_copies = pillowed->new_vertices;
+    } else {
+        auto inner = pillow(mesh, solid);
+        if (!inner) return inner.error();
+        interface_nodes = inner->copied_from;
+        inner_copies = inner->new_vertices;
+        const Property<Cell, int> material = *mesh.find_property<Cell, int>("material");
+        std::vector<Cell> outside;
+        for (Cell c : mesh.cells())
+            if (material[c] == 2) outside.push_back(c);
+        if (!outside.empty()) {
+            auto outer = pillow(mesh, outside);
+            if (!outer) return make_error(ErrorCode::invalid, "the outside could not be pillowed (does the surface touch the background's boundary?): " +
+                                                                  outer.error().message);
+        }
+    }
+    report.stages.push_back(clock_sheets.finish(count_text(mesh.cell_count()) + " hexes, " + count_text(interface_nodes.size()) + " surface nodes"));
+    say("sheets: " + count_text(mesh.cell_count()) + " hexes, " + count_text(interface_nodes.size()) + " nodes on the surface");
+
+    // --- place ---
+    detail::StageClock clock_place("place");
+    place_on_surface(mesh, interface_nodes, inner_copies, *surface, 0.5 * report.size);
+    {
+        const char* env = std::getenv("HEXSHEET_PLACE_SWEEPS");
+        const int sweeps = env ? std::atoi(env) : 20;
+        const char* envc = std::getenv("HEXSHEET_PLACE_CENTROIDAL");
+        const int centroidal = envc ? std::atoi(envc) : 0;
+        if (centroidal > 0) {
+            ConstraintOptions slide;
+            slide.boundary = BoundaryMode::surface;
+            slide.surface = surface;
+            slide.feature_angle_degrees = 0;
+            slide.fixed_property.clear();
+            auto constraints = make_constraints(mesh, slide);
+            if (!constraints) return constraints.error();
+            SmoothOptions so;
+            so.method = SmoothMethod::centroidal_area;
+            so.max_iterations = centroidal;
+            so.relaxation = 0.7;
+            auto smoothed = smooth(mesh, *constraints, so);
+            if (!smoothed) return smoothed.error();
+            say("place: " + smoothed->brief_report());
+        }
+        ConstraintOptions hold;
+        hold.boundary = BoundaryMode::fixed;
+        hold.fixed = interface_nodes;
+        hold.fixed_property.clear();
+        auto constraints = make_constraints(mesh, hold);
+        if (!constraints) return constraints.error();
+        SmoothOptions so;
+        so.method = SmoothMethod::laplacian;
+        so.max_iterations = sweeps;
+        if (sweeps > 0) {
+            auto smoothed = smooth(mesh, *constraints, so);
+            if (!smoothed) return smoothed.error();
+            say("place: " + smoothed->brief_report());
+        }
+    }
+    report.placed_inverted = measure_hex_quality(mesh).inverted;
+    report.stages.push_back(clock_place.finish(count_text(report.placed_inverted) + " inverted"));
+
+    // --- optimize ---
+    if (options.optimize) {
+        detail::StageClock clock_optimize("optimize");
+        ConstraintOptions constraint_options;
+        constraint_options.boundary = BoundaryMode::surface;
+        constraint_options.surface = surface;
+        constraint_options.feature_angle_degrees = options.feature_angle_degrees;
+        if (options.keep == KeepSides::both)
+            for (Vertex v : mesh.vertices())
+                if (mesh.is_boundary(v)) constraint_options.fixed.push_back(v);
+        auto constraints = make_constraints(mesh, constraint_options);
+        if (!constraints) return constraints.error();
+        if (options.keep == KeepSides::both)
+            for (Vertex v : interface_nodes) constraints->set_role(v, VertexRole::surface);
+        OptimizeOptions optimizer = options.optimizer;
+        optimizer.threads = options.threads;
+        optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
+        auto summary = optimize(mesh, *constraints, optimizer);
+        if (!summary) return summary.error();
+        // Where hexes stay inverted, the surface constraint is what holds them (a node pinned to a
+        // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
+        // them off the surface, one more ring of hexes each time, and untangle that region again.
+        OptimizeSummary total = *summary;
+        for (int ring = 0; ring < 3 && !summary->still_inverted.empty(); ++ring) {
+            std::vector<Cell> region = summary->still_inverted;
+            for (int r = 0; r <= ring; ++r) {
+                std::vector<Cell> grown;
+                for (Cell c : region)
+                    for (Vertex v : mesh.cell_vertices(c))
+                        for (Cell n : mesh.vertex_cells(v)) grown.push_back(n);
+                std::sort(grown.begin(), grown.end());
+                grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+                region = std::move(grown);
+            }
+            for (Cell c : region)
+                for (Vertex v : mesh.cell_vertices(c))
+                    if (constraints->role(v) == VertexRole::surface) {
+                        constraints->set_role(v, VertexRole::free);
+                        ++report.released_nodes;
+                    }
+            say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
+                " surface nodes released");
+            OptimizeOptions local = optimizer;
+            local.local_threshold = 0.2;
+            local.rings = 2 + ring;
+            summary = optimize(mesh, *constraints, local);
+            if (!summary) return summary.error();
+            total.after = summary->after;
+            total.still_inverted = summary->still_inverted;
+            total.iterations += summary->iterations;
+            total.untangle_rounds += summary->untangle_rounds;
+            total.total_seconds += summary->total_seconds;
+            total.termination = summary->termination;
+        }
+        if (report.released_nodes > 0)
+            report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");
+        report.optimizer = std::move(total);
+        report.stages.push_back(clock_optimize.finish(report.optimizer->termination));
+        say("optimize: " + report.optimizer->termination + ", " + count_text(report.optimizer->after.inverted) + " inverted, min scaled Jacobian " +
+            std::to_string(report.optimizer->after.min_scaled_jacobian));
+    }
+
+    // --- volume ---
+    auto material_cells = [&mesh](int value) {
+        std::vector<Cell> out;
+        const Property<Cell, int> material = *mesh.find_property<Cell, int>("material");
+        for (Cell c : mesh.cells())
+            if (material[c] == value) out.push_back(c);
+        return out;
+    };
+    if (options.correct_volume) {
+        detail::StageClock clock_volume("volume");
+        const detail::VolumeCorrection vc = detail::correct_volume(mesh, material_cells(1), *surface, std::abs(enclosed_volume(*surface)));
+        if (vc.applied) {
+            report.volume_correction_scale = vc.scale;
+            report.volume_correction_offset = vc.max_offset;
+        }
+        const std::string detail = vc.applied ? "nodes moved by " + std::to_string(vc.scale) + " of their gap (at most " + std::to_string(vc.max_offset) + ")"
+                                              : "not applied";
+        report.stages.push_back(clock_volume.finish(detail));
+        say("volume: " + detail);
+    }
+
+    // --- measure ---
+    detail::StageClock clock_measure("measure");
+    {
+        Property<Cell, double> sj = mesh.add_property<Cell, double>("scaled_jacobian", 0.0);
+        std::size_t acceptable = 0;
+        for (Cell c : mesh.cells()) {
+            sj[c] = hex_scaled_jacobian(mesh.cell_points(c));
+            acceptable += sj[c] >= 0.5 && sj[c] <= 1.0 + 1e-12;
+        }
+        report.hexes = mesh.cell_count();
+        report.acceptable_share = report.hexes ? static_cast<double>(acceptable) / static_cast<double>(report.hexes) : 0.0;
+    }
+    report.quality = measure_hex_quality(mesh);
+    const std::vector<Cell> solid_now = material_cells(1);
+    report.solid_hexes = solid_now.size();
+    SurfaceFidelityOptions fidelity_options;
+    fidelity_options.threads = options.threads;
+    report.fidelity = measure_surface_fidelity(mesh, solid_now, *surface, fidelity_options);
+    std::tie(report.boundary_components, report.boundary_genus) = boundary_topology(mesh, solid_now);
+    if (report.diagnosis.genus && report.boundary_genus != *report.diagnosis.genus)
+        report.notes.push_back("the mesh's boundary has genus " + std::to_string(report.boundary_genus) + ", the surface " +
+                               std::to_string(*report.diagnosis.genus) + ": features thinner than the cells (size " + std::to_string(report.size) +
+                               ") were closed or lost; more --cells or a smaller --size resolves them");
+    report.stages.push_back(clock_measure.finish());
+
+    report.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const StageReport& s : report.stages) report.peak_rss_bytes = std::max(report.peak_rss_bytes, s.peak_rss_bytes);
+    return result;
+}
+
+}  // namespace hexsheet

@@ -1,0 +1,323 @@
+// The surface -> hex pipeline on generated surfaces, judged from outside: check(), Verdict's
+// scaled Jacobian recomputed here, volumes against the analytic solids, node distances against the
+// analytic surfaces, the topology of the boundary.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "hexsheet/hex/check.h"
+#include "hexsheet/hex/quality_hex.h"
+#include "hexsheet/sheet/surface_to_hex.h"
+#include "opt/opt_cases.h"
+#include "sheet/sheet_test_support.h"
+
+namespace hexsheet {
+namespace {
+
+using cases::TriangleArrays;
+
+TriangleArrays torus(double big_r, double small_r, int nu, int nv) {
+    TriangleArrays out;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
+            out.points.push_back({(big_r + small_r * std::cos(v)) * std::cos(u), (big_r + small_r * std::cos(v)) * std::sin(u), small_r * std::sin(v)});
+        }
+    auto id = [&](int i, int j) { return static_cast<std::int32_t>((i % nu) * nv + (j % nv)); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            out.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            out.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    return out;
+}
+
+TriangleSurface surface_of(TriangleArrays t) {
+    auto s = TriangleSurface::from_triangles(std::move(t.points), std::move(t.triangles));
+    EXPECT_TRUE(static_cast<bool>(s));
+    return std::move(*s);
+}
+
+double exact_hex_volume(const HexMesh& mesh, Cell c) {
+    // Independent of the library: 2x2x2 Gauss points of the trilinear map's determinant.
+    const auto p = mesh.cell_points(c);
+    const double g = 0.5 / std::sqrt(3.0);
+    double v = 0;
+    for (double a : {0.5 - g, 0.5 + g})
+        for (double b : {0.5 - g, 0.5 + g})
+            for (double w : {0.5 - g, 0.5 + g}) {
+                const double s[3] = {a, b, w};
+                Vec3 d[3];
+                // VTK order: 0 (0,0,0) 1 (1,0,0) 2 (1,1,0) 3 (0,1,0) 4..7 the same at z = 1.
+                const int corner[8][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+                for (int k = 0; k < 8; ++k)
+                    for (int axis = 0; axis < 3; ++axis) {
+                        double weight = 1.0;
+                        for (int other = 0; other < 3; ++other) {
+                            if (other == axis) continue;
+                            weight *= corner[k][other] ? s[other] : 1 - s[other];
+                        }
+                        d[axis] += p[k] * (corner[k][axis] ? weight : -weight);
+                    }
+                v += triple_product(d[0], d[1], d[2]) / 8.0;
+            }
+    return v;
+}
+
+struct Judged {
+    std::size_t hexes = 0, inverted = 0;
+    double min_sj = 2, volume = 0;
+};
+
+Judged judge(const HexMesh& mesh) {
+    Judged j;
+    for (Cell c : mesh.cells()) {
+        ++j.hexes;
+        const double sj = hex_scaled_jacobian(mesh.cell_points(c));
+        if (!(sj > 0) || sj > 1 + 1e-9) ++j.inverted;
+        j.min_sj = std::min(j.min_sj, sj);
+        j.volume += exact_hex_volume(mesh, c);
+    }
+    return j;
+}
+
+// Euler characteristic of the mesh's boundary quad surface: 2 - 2 genus for one closed surface.
+long boundary_euler_characteristic(const HexMesh& mesh) {
+    std::set<std::int32_t> vertices, edges;
+    long faces = 0;
+    for (Face f : mesh.faces()) {
+        if (!mesh.is_boundary(f)) continue;
+        ++faces;
+        for (Vertex v : mesh.face_vertices(f)) vertices.insert(v.idx());
+        for (Edge e : mesh.face_edges(f)) edges.insert(e.idx());
+    }
+    return static_cast<long>(vertices.size()) - static_cast<long>(edges.size()) + faces;
+}
+
+TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
+    const TriangleSurface sphere = surface_of(cases::icosphere(5, 1.0));
+    SurfaceToHexOptions options;
+    options.target_hexes = 4000;
+    options.correct_volume = false;  // so every boundary node stays on the surface
+    auto result = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    test::expect_valid(mesh, "sphere");
+    const Judged j = judge(mesh);
+    EXPECT_GT(j.hexes, 2500u);
+    EXPECT_LT(j.hexes, 6000u);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_GE(j.min_sj, 0.3);
+    // The icosphere's own volume is below the ball's by its chord error; both within 1 %.
+    EXPECT_NEAR(j.volume, 4.0 / 3.0 * std::numbers::pi, 0.01 * 4.0 / 3.0 * std::numbers::pi);
+    EXPECT_NEAR(result->report.fidelity.mesh_volume, j.volume, 1e-9 * j.volume);
+    // Every boundary node on the unit sphere, up to the triangulation's chord error (5 subdivisions:
+    // the deepest point of a flat triangle lies about 1 - cos(edge / sqrt 3) ~ 3e-4 inside).
+    for (Vertex v : mesh.vertices())
+        if (mesh.is_boundary(v)) EXPECT_NEAR(length(mesh.position(v)), 1.0, 1e-3) << "vertex " << v.idx();
+    EXPECT_EQ(boundary_euler_characteristic(mesh), 2);
+    // The report agrees with what we measured.
+    EXPECT_EQ(result->report.hexes, j.hexes);
+    EXPECT_EQ(result->report.quality.inverted, 0u);
+    EXPECT_NEAR(result->report.quality.min_scaled_jacobian, j.min_sj, 1e-12);
+    EXPECT_LT(result->report.fidelity.hausdorff_relative(), 0.015);
+    auto material = mesh.find_property<Cell, int>("material");
+    ASSERT_TRUE(material.has_value());
+    for (Cell c : mesh.cells()) EXPECT_EQ((*material)[c], 1);
+    ASSERT_TRUE((mesh.find_property<Cell, double>("scaled_jacobian").has_value()));
+    const std::vector<std::string> stages = {"diagnose", "grid", "classify", "repair", "sheets", "place", "optimize", "measure"};
+    // Without the volume correction the faces are chords of the sphere: the mesh is smaller.
+    EXPECT_LT(result->report.fidelity.volume_change, 0.0);
+    ASSERT_EQ(result->report.stages.size(), stages.size());
+    for (std::size_t i = 0; i < stages.size(); ++i) EXPECT_EQ(result->report.stages[i].name, stages[i]);
+}
+
+TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
+    const TriangleArrays arrays = cases::icosphere(5, 1.0);
+    // The icosphere's own enclosed volume, summed here from its triangles.
+    double enclosed = 0;
+    for (const auto& t : arrays.triangles) enclosed += triple_product(arrays.points[t[0]], arrays.points[t[1]], arrays.points[t[2]]) / 6.0;
+    SurfaceToHexOptions options;
+    options.target_hexes = 4000;
+    auto result = surface_to_hex(surface_of(arrays), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_GE(j.min_sj, 0.3);
+    EXPECT_NEAR(j.volume, enclosed, 1e-3 * enclosed);
+    EXPECT_GT(result->report.volume_correction_scale, 0.0);
+    // Nodes moved off the sphere by a share of the chord gap only: a quad of diagonal
+    // d = h sqrt 2 sags d^2 / 8 below the unit sphere.
+    const double h = result->report.size, band = 2.0 * (2.0 * h * h / 8.0) + 1e-3;
+    for (Vertex v : result->mesh.vertices())
+        if (result->mesh.is_boundary(v)) EXPECT_NEAR(length(result->mesh.position(v)), 1.0, band) << "vertex " << v.idx();
+    EXPECT_EQ(result->report.stages.back().name, "measure");
+    EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "volume");
+}
+
+TEST(SurfaceToHex, TorusKeepsItsGenus) {
+    const TriangleSurface t = surface_of(torus(1.0, 0.4, 96, 48));
+    SurfaceToHexOptions options;
+    options.target_hexes = 5000;
+    options.correct_volume = false;
+    auto result = surface_to_hex(t, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    test::expect_valid(result->mesh, "torus");
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_GE(j.min_sj, 0.3);
+    EXPECT_EQ(boundary_euler_characteristic(result->mesh), 0);  // genus 1
+    EXPECT_EQ(result->report.boundary_genus, 1);
+    EXPECT_EQ(result->report.boundary_components, 1u);
+    const double exact = 2 * std::numbers::pi * std::numbers::pi * 1.0 * 0.4 * 0.4;
+    // Uncorrected, the faces are chords: about 3 x the mean sag / tube radius is lost (~1.5 %).
+    EXPECT_NEAR(j.volume, exact, 0.025 * exact);
+    EXPECT_LT(j.volume, exact);
+    // Nodes on the torus: distance from the core circle equals the tube radius.
+    for (Vertex v : result->mesh.vertices()) {
+        if (!result->mesh.is_boundary(v)) continue;
+        const Vec3 p = result->mesh.position(v);
+        const double ring = std::hypot(p.x, p.y) - 1.0;
+        EXPECT_NEAR(std::hypot(ring, p.z), 0.4, 2e-3) << "vertex " << v.idx();
+    }
+}
+
+TEST(SurfaceToHex, InsideOutSurfaceIsFlippedWithANote) {
+    TriangleArrays s = cases::icosphere(4, 1.0);
+    for (auto& t : s.triangles) std::swap(t[1], t[2]);
+    SurfaceToHexOptions options;
+    options.target_hexes = 1500;
+    auto result = surface_to_hex(surface_of(std::move(s)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_TRUE(result->report.flipped);
+    ASSERT_FALSE(result->report.notes.empty());
+    EXPECT_NE(result->report.notes[0].find("inside out"), std::string::npos);
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_NEAR(j.volume, 4.0 / 3.0 * std::numbers::pi, 0.02 * 4.0 / 3.0 * std::numbers::pi);
+}
+
+TEST(SurfaceToHex, KeepBothGivesTwoConformalMaterialsFillingTheBox) {
+    const TriangleSurface sphere = surface_of(cases::icosphere(4, 1.0));
+    SurfaceToHexOptions options;
+    options.keep = KeepSides::both;
+    options.size = 0.25;
+    options.correct_volume = false;
+    auto result = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    test::expect_valid(mesh, "both");
+    const Judged j = judge(mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    auto material = *mesh.find_property<Cell, int>("material");
+    double inner = 0, outer = 0;
+    for (Cell c : mesh.cells()) ((material[c] == 1) ? inner : outer) += exact_hex_volume(mesh, c);
+    // Uncorrected chords of a sphere at h = 0.25 lose about 3 x (2 h^2 / 8) (2 / 3) = 3 %.
+    EXPECT_NEAR(inner, 4.0 / 3.0 * std::numbers::pi, 0.05 * 4.0 / 3.0 * std::numbers::pi);
+    // The box: the sphere's bounding box [-1, 1]^3 grown by 5 %, rounded up to whole cells of 0.25.
+    const double side = std::ceil(2.0 * 1.05 / 0.25) * 0.25;
+    EXPECT_NEAR(inner + outer, side * side * side, 1e-6 * side * side * side);
+    // The two materials meet on the sphere: every vertex shared by both lies on it.
+    std::map<std::int32_t, int> seen;
+    for (Cell c : mesh.cells())
+        for (Vertex v : mesh.cell_vertices(c)) seen[v.idx()] |= material[c];
+    std::size_t shared = 0;
+    for (auto [v, mask] : seen)
+        if (mask == 3) {
+            ++shared;
+            EXPECT_NEAR(length(mesh.position(Vertex(v))), 1.0, 3e-3) << "vertex " << v;
+        }
+    EXPECT_GT(shared, 100u);
+}
+
+TEST(SurfaceToHex, EveryGroupingRuleGivesAValidMesh) {
+    const TriangleSurface t = surface_of(torus(1.0, 0.4, 64, 32));
+    std::map<GroupRule, std::size_t> inside;
+    for (GroupRule rule : {GroupRule::winding, GroupRule::fraction, GroupRule::all_inside, GroupRule::all_outside}) {
+        SurfaceToHexOptions options;
+        options.size = 0.1;
+        options.group = rule;
+        auto result = surface_to_hex(t, options);
+        ASSERT_TRUE(static_cast<bool>(result)) << to_string(rule) << ": " << result.error().message;
+        test::expect_valid(result->mesh, to_string(rule));
+        EXPECT_EQ(judge(result->mesh).inverted, 0u) << to_string(rule);
+        inside[rule] = result->report.inside_hexes;
+    }
+    // The paper's modes bracket the per-hex rules.
+    EXPECT_GT(inside[GroupRule::all_inside], inside[GroupRule::winding]);
+    EXPECT_LT(inside[GroupRule::all_outside], inside[GroupRule::winding]);
+    EXPECT_GT(inside[GroupRule::all_inside], inside[GroupRule::fraction]);
+    EXPECT_LT(inside[GroupRule::all_outside], inside[GroupRule::fraction]);
+}
+
+TEST(SurfaceToHex, GivenBackgroundMeshIsUsed) {
+    const TriangleSurface sphere = surface_of(cases::icosphere(4, 1.0));
+    const HexMesh background = make_grid(12, 12, 12, {-1.3, -1.3, -1.3}, {1.3, 1.3, 1.3});
+    SurfaceToHexOptions options;
+    options.background = &background;
+    auto result = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_EQ(result->report.background_hexes, 12u * 12u * 12u);
+    EXPECT_NEAR(result->report.size, 2.6 / 12, 1e-9);
+    EXPECT_EQ(judge(result->mesh).inverted, 0u);
+}
+
+TEST(SurfaceToHex, RefusesASurfaceThinnerThanACell) {
+    // Two tiny spheres 10 apart: no cell centre of a grid of 0.7 falls in either.
+    TriangleArrays a = cases::icosphere(2, 0.01), b = cases::icosphere(2, 0.01);
+    const std::int32_t offset = static_cast<std::int32_t>(a.points.size());
+    for (Vec3 p : b.points) a.points.push_back(p + Vec3{10.0, 0, 0});
+    for (auto t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    const TriangleSurface sphere = surface_of(std::move(a));
+    SurfaceToHexOptions options;
+    options.size = 0.7;
+    auto result = surface_to_hex(sphere, options);
+    ASSERT_FALSE(static_cast<bool>(result));
+    EXPECT_NE(result.error().message.find("no hex"), std::string::npos) << result.error().message;
+}
+
+TEST(SurfaceToHex, RefusesAGridOverTheLimit) {
+    const TriangleSurface sphere = surface_of(cases::icosphere(2, 1.0));
+    SurfaceToHexOptions options;
+    options.size = 1e-4;
+    auto result = surface_to_hex(sphere, options);
+    ASSERT_FALSE(static_cast<bool>(result));
+    EXPECT_NE(result.error().message.find("limit"), std::string::npos) << result.error().message;
+}
+
+TEST(SurfaceToHex, OpenSurfaceGivesAValidMeshWithANote) {
+    TriangleArrays s = cases::icosphere(4, 1.0);
+    s.triangles.resize(s.triangles.size() - 3);  // a small hole
+    SurfaceToHexOptions options;
+    options.target_hexes = 1500;
+    auto result = surface_to_hex(surface_of(std::move(s)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    test::expect_valid(result->mesh, "open sphere");
+    EXPECT_EQ(judge(result->mesh).inverted, 0u);
+    bool noted = false;
+    for (const auto& n : result->report.notes) noted = noted || n.find("open") != std::string::npos;
+    EXPECT_TRUE(noted);
+}
+
+TEST(SurfaceToHex, TwoSeparateSpheresGiveTwoComponents) {
+    TriangleArrays a = cases::icosphere(4, 1.0), b = cases::icosphere(4, 0.8);
+    const std::int32_t offset = static_cast<std::int32_t>(a.points.size());
+    for (Vec3 p : b.points) a.points.push_back(p + Vec3{3.0, 0, 0});
+    for (auto t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    SurfaceToHexOptions options;
+    options.target_hexes = 3000;
+    auto result = surface_to_hex(surface_of(std::move(a)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    test::expect_valid(result->mesh, "two spheres");
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    const double exact = 4.0 / 3.0 * std::numbers::pi * (1.0 + 0.512);
+    EXPECT_NEAR(j.volume, exact, 0.02 * exact);
+    EXPECT_EQ(boundary_euler_characteristic(result->mesh), 4);
+}
+
+}  // namespace
+}  // namespace hexsheet

@@ -1,0 +1,215 @@
+// hexsheet mesh: the surface -> hex pipeline (libsheet's surface_to_hex) with its summary.
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli_common.h"
+#include "hexsheet/sheet/surface_to_hex.h"
+#include "svg_histogram.h"
+
+namespace hexsheet::cli {
+namespace {
+
+std::string fixed(double value, int digits) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(digits) << value;
+    return s.str();
+}
+
+std::string general(double value) {
+    std::ostringstream s;
+    s << std::setprecision(5) << value;
+    return s.str();
+}
+
+nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input, const std::string& output) {
+    const SurfaceDiagnosis& d = r.diagnosis;
+    nlohmann::json stages = nlohmann::json::array();
+    for (const StageReport& s : r.stages)
+        stages.push_back({{"name", s.name}, {"seconds", s.seconds}, {"peak_rss_bytes", s.peak_rss_bytes}, {"detail", s.detail}});
+    nlohmann::json genus = d.genus ? nlohmann::json(*d.genus) : nlohmann::json(nullptr);
+    nlohmann::json out = {
+        {"input", input},
+        {"output", output},
+        {"surface",
+         {{"triangles", d.triangles}, {"vertices", d.vertices}, {"closed", d.closed()}, {"manifold", d.manifold()},
+          {"boundary_edges", d.boundary_edges}, {"holes", d.holes}, {"non_manifold_edges", d.non_manifold_edges},
+          {"non_manifold_vertices", d.non_manifold_vertices}, {"inconsistent_edges", d.inconsistent_edges},
+          {"degenerate_triangles", d.degenerate_triangles}, {"self_intersecting_pairs", d.self_intersecting_pairs},
+          {"components", d.components}, {"genus", genus}, {"flipped", r.flipped}, {"findings", d.findings()}}},
+        {"notes", r.notes},
+        {"size", r.size},
+        {"background_hexes", r.background_hexes},
+        {"crossed_hexes", r.crossed_hexes},
+        {"inside_hexes", r.inside_hexes},
+        {"repair", {{"added", r.repair_added}, {"removed", r.repair_removed}}},
+        {"hexes", r.hexes},
+        {"boundary_components", r.boundary_components},
+        {"boundary_genus", r.boundary_genus},
+        {"released_nodes", r.released_nodes},
+        {"volume_correction", {{"scale", r.volume_correction_scale}, {"max_offset", r.volume_correction_offset}}},
+        {"placed_inverted", r.placed_inverted},
+        {"solid_hexes", r.solid_hexes},
+        {"inverted", r.quality.inverted},
+        {"min_scaled_jacobian", json_number(r.quality.min_scaled_jacobian)},
+        {"mean_scaled_jacobian", json_number(r.quality.mean_scaled_jacobian)},
+        {"acceptable_share", json_number(r.acceptable_share)},
+        {"surface_volume", json_number(r.fidelity.surface_volume)},
+        {"mesh_volume", json_number(r.fidelity.mesh_volume)},
+        {"volume_change", json_number(r.fidelity.volume_change)},
+        {"hausdorff", json_number(r.fidelity.hausdorff)},
+        {"hausdorff_relative", json_number(r.fidelity.hausdorff_relative())},
+        {"mesh_to_surface", json_number(r.fidelity.mesh_to_surface)},
+        {"surface_to_mesh", json_number(r.fidelity.surface_to_mesh)},
+        {"mesh_to_surface_at", {r.fidelity.mesh_to_surface_at.x, r.fidelity.mesh_to_surface_at.y, r.fidelity.mesh_to_surface_at.z}},
+        {"surface_to_mesh_at", {r.fidelity.surface_to_mesh_at.x, r.fidelity.surface_to_mesh_at.y, r.fidelity.surface_to_mesh_at.z}},
+        {"diagonal", json_number(r.fidelity.diagonal)},
+        {"stages", stages},
+        {"total_seconds", r.total_seconds},
+        {"peak_rss_bytes", r.peak_rss_bytes},
+    };
+    if (r.optimizer) out["optimizer"] = {{"termination", r.optimizer->termination}, {"iterations", r.optimizer->iterations},
+                                         {"untangle_rounds", r.optimizer->untangle_rounds},
+                                         {"inverted_before", r.optimizer->before.inverted},
+                                         {"min_scaled_jacobian_before", json_number(r.optimizer->before.min_scaled_jacobian)}};
+    return out;
+}
+
+void print_summary(const SurfaceToHexReport& r, const std::string& input, const std::string& output) {
+    const SurfaceDiagnosis& d = r.diagnosis;
+    std::ostream& o = std::cout;
+    o << "hexsheet mesh: " << input << " -> " << output << "\n";
+    o << "  surface    " << d.triangles << " triangles, " << (d.closed() ? "closed" : "open") << ", " << (d.manifold() ? "manifold" : "non-manifold");
+    if (d.genus) o << ", genus " << *d.genus;
+    o << ", " << d.components << " component(s)" << (r.flipped ? ", flipped (was inside out)" : "") << "\n";
+    for (const std::string& n : r.notes) o << "  note       " << n << "\n";
+    o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size) << "; " << r.inside_hexes << " inside, " << r.crossed_hexes
+      << " crossed; repair moved " << r.repair_added << " in, " << r.repair_removed << " out\n";
+    o << "  result     " << r.hexes << " hexes";
+    if (r.solid_hexes != r.hexes) o << " (" << r.solid_hexes << " of material 1)";
+    o << "; boundary: " << r.boundary_components << " component(s), genus " << r.boundary_genus << "\n";
+    o << "  quality    scaled Jacobian min " << fixed(r.quality.min_scaled_jacobian, 3) << ", mean " << fixed(r.quality.mean_scaled_jacobian, 3)
+      << "; " << r.quality.inverted << " inverted; " << fixed(100.0 * r.acceptable_share, 1) << " % in Verdict's acceptable [0.5, 1]\n";
+    o << "  volume     surface " << general(r.fidelity.surface_volume) << ", mesh " << general(r.fidelity.mesh_volume) << ", change "
+      << fixed(100.0 * r.fidelity.volume_change, 3) << " %\n";
+    o << "  hausdorff  " << fixed(100.0 * r.fidelity.hausdorff_relative(), 3) << " % of the bounding-box diagonal (mesh->surface "
+      << fixed(100.0 * r.fidelity.mesh_to_surface / r.fidelity.diagonal, 3) << " %, surface->mesh "
+      << fixed(100.0 * r.fidelity.surface_to_mesh / r.fidelity.diagonal, 3) << " %)\n";
+    o << "  stage        seconds   peak MB\n";
+    for (const StageReport& s : r.stages)
+        o << "  " << std::left << std::setw(11) << s.name << std::right << std::setw(9) << fixed(s.seconds, 2) << std::setw(10)
+          << fixed(static_cast<double>(s.peak_rss_bytes) / 1048576.0, 1) << "   " << s.detail << "\n";
+    o << "  " << std::left << std::setw(11) << "total" << std::right << std::setw(9) << fixed(r.total_seconds, 2) << std::setw(10)
+      << fixed(static_cast<double>(r.peak_rss_bytes) / 1048576.0, 1) << "\n";
+}
+
+}  // namespace
+
+void register_mesh(CLI::App& app) {
+    struct Options {
+        std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
+        double size = 0.0, feature_angle = 0.0, time_limit = 0.0;
+        std::size_t cells = 30000;
+        int iterations = 400, threads = 0;
+        bool json = false, no_optimize = false, no_self_intersection = false, no_volume_correction = false;
+        WriteOptions write;
+    };
+    auto options = std::make_shared<Options>();
+    CLI::App* command = app.add_subcommand(
+        "mesh", "Mesh the inside of a closed triangle surface with hexes: overlay grid, per-hex grouping, two sheets, optimisation");
+    command->add_option("surface", options->input, "Triangle surface: .off, .obj, .stl or .ply")->required();
+    command->add_option("-o,--output", options->output, "Output hex mesh (format by extension: .vtu, .vtk, .msh, .mesh, .ovm, .inp, .exo)")->required();
+    auto* cells = command->add_option("--cells", options->cells, "About this many hexes in the result")->check(CLI::PositiveNumber)->capture_default_str();
+    auto* size = command->add_option("--size", options->size, "Edge length of the background cubes (instead of --cells)")->check(CLI::PositiveNumber);
+    auto* background = command->add_option("--background", options->background, "A hex mesh to use as the background instead of a grid");
+    size->excludes(cells);
+    background->excludes(size);
+    background->excludes(cells);
+    command->add_option("--group", options->group,
+                        "Which side a crossed hex joins: winding (centre's winding number > 1/2), fraction (9-sample mean), or the paper's "
+                        "all-inside / all-outside")
+        ->check(CLI::IsMember({"winding", "fraction", "all-inside", "all-outside"}))
+        ->capture_default_str();
+    command->add_option("--keep", options->keep, "inside: a solid mesh; both: the whole background, inside material 1, outside material 2")
+        ->check(CLI::IsMember({"inside", "both"}))
+        ->capture_default_str();
+    command->add_option("--feature-angle", options->feature_angle,
+                        "Boundary edges sharper than this (degrees) are curves nodes slide along; 0: all nodes slide on the surface")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
+    command->add_option("--objective", options->objective, "Shape objective: mean-ratio, condition or scaled-jacobian")
+        ->check(CLI::IsMember({"mean-ratio", "condition", "scaled-jacobian"}))
+        ->capture_default_str();
+    command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
+    command->add_option("--time-limit", options->time_limit, "Stop optimising after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber);
+    command->add_flag("--no-optimize", options->no_optimize, "Stop after placing the nodes on the surface");
+    command->add_flag("--no-volume-correction", options->no_volume_correction,
+                      "Leave the boundary nodes on the surface (the faces, chords of a curved surface, then lose or gain volume)");
+    command->add_flag("--no-self-intersection-test", options->no_self_intersection, "Skip the surface's self-intersection test");
+    command->add_option("--threads", options->threads, "Threads (0: all)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    command->add_option("--histogram", options->histogram, "Also draw the scaled-Jacobian distribution to this SVG file");
+    command->add_flag("--json", options->json, "Print the summary as JSON");
+    add_write_options(*command, options->write);
+    command->callback([options]() {
+        auto surface = TriangleSurface::read(options->input);
+        if (!surface) throw Failure{exit_bad_input, surface.error().message};
+        SurfaceToHexOptions so;
+        so.size = options->size;
+        so.target_hexes = options->cells;
+        so.group = options->group == "fraction"      ? GroupRule::fraction
+                   : options->group == "all-inside"  ? GroupRule::all_inside
+                   : options->group == "all-outside" ? GroupRule::all_outside
+                                                     : GroupRule::winding;
+        so.keep = options->keep == "both" ? KeepSides::both : KeepSides::inside;
+        so.feature_angle_degrees = options->feature_angle;
+        so.optimize = !options->no_optimize;
+        so.optimizer.objective = options->objective == "condition"         ? ShapeObjective::condition
+                                 : options->objective == "scaled-jacobian" ? ShapeObjective::scaled_jacobian
+                                                                           : ShapeObjective::mean_ratio;
+        so.optimizer.max_iterations = options->iterations;
+        so.optimizer.time_limit_seconds = options->time_limit;
+        so.optimizer.progress = !global_options().quiet;
+        so.check_self_intersections = !options->no_self_intersection;
+        so.correct_volume = !options->no_volume_correction;
+        so.threads = options->threads;
+        if (!global_options().quiet) so.progress = [](std::string_view line) { progress(std::string(line)); };
+        std::optional<ImportedMesh> background;
+        if (!options->background.empty()) {
+            background = load_mesh(options->background);
+            so.background = &background->mesh;
+        }
+        if (const auto declared = declared_face_count(options->input); declared && *declared > surface->triangles().size())
+            progress("note: " + options->input + " declares " + std::to_string(*declared) + " faces; " +
+                     std::to_string(*declared - surface->triangles().size()) +
+                     " were dropped on reading (non-manifold or inconsistently oriented), leaving holes the winding number bridges");
+        auto result = surface_to_hex(*surface, so);
+        if (!result) throw Failure{exit_failed, options->input + ": " + result.error().message};
+        save_volume(options->output, from_mesh(result->mesh), options->write);
+        const SurfaceToHexReport& r = result->report;
+        if (!options->histogram.empty()) {
+            std::vector<double> sj;
+            const auto values = *result->mesh.find_property<Cell, double>("scaled_jacobian");
+            for (Cell c : result->mesh.cells()) sj.push_back(values[c]);
+            HistogramOptions ho;
+            ho.title = "Scaled Jacobian: " + std::filesystem::path(options->input).filename().string() + ", " + std::to_string(r.hexes) + " hexes";
+            const std::string svg = scaled_jacobian_histogram_svg(sj, ho);
+            const std::string temporary = options->histogram + ".tmp";
+            {
+                std::ofstream file(temporary, std::ios::binary);
+                file << svg;
+                if (!file) throw Failure{exit_failed, "cannot write " + options->histogram};
+            }
+            std::filesystem::rename(temporary, options->histogram);
+        }
+        if (options->json) print_json(report_json(r, options->input, options->output));
+        else print_summary(r, options->input, options->output);
+        if (r.quality.inverted > 0)
+            throw Failure{exit_failed, std::to_string(r.quality.inverted) + " hex(es) are inverted in " + options->output +
+                                           " (written: the least tangled state found)"};
+    });
+}
+
+}  // namespace hexsheet::cli
