@@ -32,3 +32,7 @@ endif()
 add_executable(opt_bench opt_bench.cpp)
 target_include_directories(opt_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(opt_bench PRIVATE hexsheet::opt hexsheet::sheet hexsheet_warnings)
+
+# Fast winding number on an 80k-triangle sphere: build, queries per second at accuracy 1-3, exact().
+add_executable(winding_number_bench winding_number_bench.cpp)
+target_link_libraries(winding_number_bench PRIVATE hexsheet::sheet benchmark::benchmark_main hexsheet_warnings)

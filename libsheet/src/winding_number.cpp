@@ -198,7 +198,7 @@ public:
             throw std::invalid_argument("WindingNumber: " + std::to_string(nodes) + " tree nodes (too many triangles for leaf_size " +
                                         std::to_string(options_.leaf_size) + ")");
         nodes_.resize(static_cast<std::size_t>(nodes));
-        moments_.resize(nodes);
+        moments_.resize(static_cast<std::size_t>(nodes));
         build(0, count, 0);
         std::vector<Triangle> sorted;
         sorted.reserve(triangles_.size());
