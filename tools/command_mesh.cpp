@@ -52,6 +52,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"released_nodes", r.released_nodes},
         {"volume_correction", {{"scale", r.volume_correction_scale}, {"max_offset", r.volume_correction_offset}}},
         {"placed_inverted", r.placed_inverted},
+        {"pinned_nodes", r.pinned_nodes},
         {"solid_hexes", r.solid_hexes},
         {"inverted", r.quality.inverted},
         {"min_scaled_jacobian", json_number(r.quality.min_scaled_jacobian)},
@@ -111,7 +112,8 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
 void register_mesh(CLI::App& app) {
     struct Options {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
-        double size = 0.0, feature_angle = 0.0, time_limit = 0.0;
+        double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0;
+        bool pin = false, hold_surface = false;
         std::size_t cells = 30000;
         int iterations = 400, threads = 0;
         bool json = false, no_optimize = false, no_self_intersection = false, no_volume_correction = false;
@@ -145,6 +147,13 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
     command->add_option("--time-limit", options->time_limit, "Stop optimising after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber);
+    command->add_option("--tether", options->tether,
+                        "Surface nodes slide at most this many cell sizes from their placement (0: freely; experimental: it can stall the solver)")
+        ->check(CLI::NonNegativeNumber);
+    command->add_flag("--pin-uncovered", options->pin,
+                      "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
+    command->add_flag("--hold-surface-nodes", options->hold_surface,
+                      "Keep the surface nodes where the placement put them while optimising (no sliding: no drift off thin parts)");
     command->add_flag("--no-optimize", options->no_optimize, "Stop after placing the nodes on the surface");
     command->add_flag("--no-volume-correction", options->no_volume_correction,
                       "Leave the boundary nodes on the surface (the faces, chords of a curved surface, then lose or gain volume)");
@@ -174,6 +183,9 @@ void register_mesh(CLI::App& app) {
         so.optimizer.progress = !global_options().quiet;
         so.check_self_intersections = !options->no_self_intersection;
         so.correct_volume = !options->no_volume_correction;
+        so.tether = options->tether;
+        so.pin_uncovered = options->pin;
+        so.slide = !options->hold_surface;
         so.threads = options->threads;
         if (!global_options().quiet) so.progress = [](std::string_view line) { progress(std::string(line)); };
         std::optional<ImportedMesh> background;

@@ -83,7 +83,12 @@ Vec3 VertexConstraints::project(Vertex v, const Vec3& p, Vec3* tangent_normal) c
             result = fixed_positions_[slot(v)];
             break;
         case VertexRole::surface: {
-            const SurfacePoint s = surface_->closest(p);
+            SurfacePoint s = surface_->closest(p);
+            if (tether_radius_ > 0.0) {
+                const Vec3& anchor = anchors_[slot(v)];
+                const double away = length(s.point - anchor);
+                if (away > tether_radius_) s = surface_->closest(anchor + (s.point - anchor) * (tether_radius_ / away));
+            }
             result = s.point;
             direction = s.normal;
             break;
@@ -129,6 +134,16 @@ void VertexConstraints::set_role(Vertex v, VertexRole r, std::span<const std::ar
         curve_of_vertex_[slot(v)] = static_cast<std::int32_t>(curve_start_.size() - 1);
         curve_start_.push_back(static_cast<std::int32_t>(curve_segments_.size()));
     }
+}
+
+void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double radius) {
+    if (!(radius >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the radius must be >= 0");
+    if (mesh.vertex_slots() != roles_.size())
+        throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the mesh has " + std::to_string(mesh.vertex_slots()) +
+                                    " vertex slots, the constraints " + std::to_string(roles_.size()));
+    tether_radius_ = radius;
+    anchors_.assign(roles_.size(), Vec3{});
+    for (Vertex v : mesh.vertices()) anchors_[slot(v)] = mesh.position(v);
 }
 
 Result<VertexConstraints> make_constraints(const HexMesh& mesh, const ConstraintOptions& options) {

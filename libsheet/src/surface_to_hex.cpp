@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <functional>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <unordered_map>
@@ -45,6 +46,14 @@ double mean_edge_length(const HexMesh& mesh) {
         ++n;
     }
     return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+std::vector<Cell> cells_where_material(const HexMesh& mesh, int value) {
+    std::vector<Cell> out;
+    const Property<Cell, int> material = *mesh.find_property<Cell, int>("material");
+    for (Cell c : mesh.cells())
+        if (material[c] == value) out.push_back(c);
+    return out;
 }
 
 std::vector<Cell> cells_where(const HexMesh& mesh, const std::vector<std::uint8_t>& mask, bool value) {
@@ -111,6 +120,54 @@ std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vec
             ++removed;
         }
     return {removed, islands};
+}
+
+// Pins the surface where the placed mesh misses it: for every surface vertex farther than
+// `tolerance` from the boundary of `solid` (farthest first), the nearest node of the boundary face
+// closest to it moves onto it and is held there through the optimisation (sliding nodes drift off
+// tips and thin protrusions, the places a closest-point projection covers least). A vertex within
+// `tolerance` of a node already pinned counts as covered. Returns the pinned nodes.
+std::vector<Vertex> pin_uncovered(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double tolerance, double max_pull) {
+    const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
+    std::vector<Vec3> points(mesh.vertex_slots());
+    for (Vertex v : mesh.vertices()) points[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    for (HalfFace h : boundary.quads) {
+        const auto q = mesh.halfface_vertices(h);
+        triangles.push_back({q[0].idx(), q[1].idx(), q[2].idx()});
+        triangles.push_back({q[0].idx(), q[2].idx(), q[3].idx()});
+    }
+    auto faces = TriangleSurface::from_triangles(points, triangles);
+    if (!faces) return {};
+    const auto targets = surface.points();
+    std::vector<SurfacePoint> nearest(targets.size());
+    tbb::parallel_for(std::size_t{0}, targets.size(), [&](std::size_t i) { nearest[i] = faces->closest(targets[i]); });
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < targets.size(); ++i)
+        if (nearest[i].distance > tolerance && nearest[i].distance < max_pull && nearest[i].triangle >= 0) order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return nearest[a].distance > nearest[b].distance; });
+    std::vector<Vertex> pinned;
+    std::vector<std::uint8_t> used(mesh.vertex_slots(), 0);
+    for (std::size_t i : order) {
+        const Vec3 target = targets[i];
+        bool covered = false;
+        for (Vertex p : pinned) covered = covered || length(mesh.position(p) - target) <= tolerance;
+        if (covered) continue;
+        Vertex best;
+        double best_distance = std::numeric_limits<double>::infinity();
+        for (std::int32_t slot : triangles[static_cast<std::size_t>(nearest[i].triangle)]) {
+            const double d = length(points[static_cast<std::size_t>(slot)] - target);
+            if (!used[static_cast<std::size_t>(slot)] && d < best_distance) {
+                best_distance = d;
+                best = Vertex(slot);
+            }
+        }
+        if (!best.is_valid()) continue;
+        used[static_cast<std::size_t>(best.idx())] = 1;
+        mesh.set_position(best, target);
+        pinned.push_back(best);
+    }
+    return pinned;
 }
 
 // Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
@@ -315,6 +372,12 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             say("place: " + smoothed->brief_report());
         }
     }
+    std::vector<Vertex> pinned;
+    if (options.pin_uncovered) {
+        pinned = pin_uncovered(mesh, cells_where_material(mesh, 1), *surface, 0.5 * report.size, 3.0 * report.size);
+        report.pinned_nodes = pinned.size();
+        if (!pinned.empty()) say("place: " + count_text(pinned.size()) + " nodes pinned where the surface was not covered");
+    }
     report.placed_inverted = measure_hex_quality(mesh).inverted;
     report.stages.push_back(clock_place.finish(count_text(report.placed_inverted) + " inverted"));
 
@@ -332,7 +395,19 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         if (!constraints) return constraints.error();
         if (options.keep == KeepSides::both)
             for (Vertex v : interface_nodes) constraints->set_role(v, VertexRole::surface);
+        for (Vertex v : pinned) constraints->set_role(v, VertexRole::fixed);
+        std::vector<std::uint8_t> held(mesh.vertex_slots(), 0);
+        if (!options.slide)
+            for (Vertex v : interface_nodes)
+                if (constraints->role(v) == VertexRole::surface) {
+                    constraints->set_role(v, VertexRole::fixed);
+                    held[static_cast<std::size_t>(v.idx())] = 1;
+                }
+        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether * report.size);
         OptimizeOptions optimizer = options.optimizer;
+        // A fresh placement untangles in a few rounds or not at all with the nodes on the surface
+        // (where a thin part puts both sides within a cell): the release below handles the rest.
+        optimizer.max_untangle_rounds = std::min(optimizer.max_untangle_rounds, options.max_untangle_rounds);
         optimizer.threads = options.threads;
         optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
         auto summary = optimize(mesh, *constraints, optimizer);
@@ -341,36 +416,66 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
         // them off the surface, one more ring of hexes each time, and untangle that region again.
         OptimizeSummary total = *summary;
-        for (int ring = 0; ring < 3 && !summary->still_inverted.empty(); ++ring) {
-            std::vector<Cell> region = summary->still_inverted;
-            for (int r = 0; r <= ring; ++r) {
-                std::vector<Cell> grown;
+        auto add = [&total](const OptimizeSummary& next) {
+            total.after = next.after;
+            total.still_inverted = next.still_inverted;
+            total.iterations += next.iterations;
+            total.untangle_rounds += next.untangle_rounds;
+            total.total_seconds += next.total_seconds;
+            total.termination = next.termination;
+        };
+        auto release = [&]() -> Status {
+            for (int ring = 0; ring < 4 && !summary->still_inverted.empty(); ++ring) {
+                std::vector<Cell> region = summary->still_inverted;
+                for (int r = 0; r <= ring; ++r) {
+                    std::vector<Cell> grown;
+                    for (Cell c : region)
+                        for (Vertex v : mesh.cell_vertices(c))
+                            for (Cell n : mesh.vertex_cells(v)) grown.push_back(n);
+                    std::sort(grown.begin(), grown.end());
+                    grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+                    region = std::move(grown);
+                }
+                // Held nodes first slide on the surface; sliding ones leave it.
                 for (Cell c : region)
-                    for (Vertex v : mesh.cell_vertices(c))
-                        for (Cell n : mesh.vertex_cells(v)) grown.push_back(n);
-                std::sort(grown.begin(), grown.end());
-                grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
-                region = std::move(grown);
-            }
-            for (Cell c : region)
-                for (Vertex v : mesh.cell_vertices(c))
-                    if (constraints->role(v) == VertexRole::surface) {
-                        constraints->set_role(v, VertexRole::free);
-                        ++report.released_nodes;
+                    for (Vertex v : mesh.cell_vertices(c)) {
+                        std::uint8_t& h = held[static_cast<std::size_t>(v.idx())];
+                        if (h == 1) {
+                            constraints->set_role(v, VertexRole::surface);
+                            h = 2;
+                        } else if (h != 2 && constraints->role(v) == VertexRole::surface) {
+                            constraints->set_role(v, VertexRole::free);
+                            ++report.released_nodes;
+                        }
                     }
-            say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
-                " surface nodes released");
+                for (std::uint8_t& h : held)
+                    if (h == 2) h = 0;
+                say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
+                    " surface nodes released");
+                OptimizeOptions local = optimizer;
+                local.local_threshold = 0.2;
+                local.rings = 2 + ring;
+                summary = optimize(mesh, *constraints, local);
+                if (!summary) return summary.error();
+                add(*summary);
+            }
+            return Ok{};
+        };
+        if (Status s = release(); !s) return s.error();
+        if (!options.slide && options.slide_locally) {
+            // The held nodes slide now, but only around the hexes still poor (below 0.35): the rest
+            // of the boundary keeps the placement's fidelity.
+            for (std::size_t i = 0; i < held.size(); ++i)
+                if (held[i] == 1) constraints->set_role(Vertex(static_cast<std::int32_t>(i)), VertexRole::surface);
+            std::fill(held.begin(), held.end(), 0);
             OptimizeOptions local = optimizer;
-            local.local_threshold = 0.2;
-            local.rings = 2 + ring;
+            local.local_threshold = 0.35;
+            local.rings = 2;
             summary = optimize(mesh, *constraints, local);
             if (!summary) return summary.error();
-            total.after = summary->after;
-            total.still_inverted = summary->still_inverted;
-            total.iterations += summary->iterations;
-            total.untangle_rounds += summary->untangle_rounds;
-            total.total_seconds += summary->total_seconds;
-            total.termination = summary->termination;
+            add(*summary);
+            say("optimize: sliding around the poor hexes: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+            if (Status s = release(); !s) return s.error();
         }
         if (report.released_nodes > 0)
             report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");

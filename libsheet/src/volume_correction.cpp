@@ -35,12 +35,16 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
     });
     // Per node: mean gap and normal of its quads, and a quarter of their areas.
     struct NodeSum { Vec3 normal; double gap = 0, area = 0; int quads = 0; };
+    // A node moves at most a tenth of the side of its quads: where the gaps are larger the faces
+    // cut across a sharp edge or a thin part, and moving nodes there would bend the hexes.
+    std::vector<double> quad_side(nq);
+    for (std::size_t i = 0; i < nq; ++i) quad_side[i] = std::sqrt(quad_area[i]);
     std::unordered_map<std::int32_t, NodeSum> nodes;
     for (std::size_t i = 0; i < nq; ++i)
         for (Vertex v : mesh.halfface_vertices(boundary.quads[i])) {
             NodeSum& s = nodes[v.idx()];
             s.normal += quad_normal[i] * quad_area[i];
-            s.gap += quad_gap[i];
+            s.gap += std::clamp(quad_gap[i], -0.1 * quad_side[i], 0.1 * quad_side[i]);
             s.area += 0.25 * quad_area[i];
             ++s.quads;
         }
@@ -60,35 +64,68 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
     const double needed = target_volume - out.volume_before;
     if (moved.empty() || !(std::abs(predicted) > 0) || needed * predicted <= 0) return out;
 
+    std::vector<std::uint8_t> active(moved.size(), 1);
     auto apply = [&](double scale) {
-        for (std::size_t i = 0; i < moved.size(); ++i) mesh.set_position(moved[i], start[i] + direction[i] * scale);
+        for (std::size_t i = 0; i < moved.size(); ++i) mesh.set_position(moved[i], start[i] + direction[i] * (active[i] ? scale : 0.0));
         return hex_mesh_volume(mesh, solid);
     };
-    // Two secant steps on volume(scale), which is nearly linear; the scale stays in [0, 2] so no
-    // node leaves the band of twice its gap.
-    double scale = std::clamp(needed / predicted, 0.0, 2.0);
-    double volume = apply(scale);
-    const double slope = (volume - out.volume_before) / scale;
-    if (std::abs(slope) > 0) {
-        scale = std::clamp(scale + (target_volume - volume) / slope, 0.0, 2.0);
+    // Each hex's scaled Jacobian before any move, for the per-node guard below.
+    std::unordered_map<std::int32_t, double> sj_before;
+    auto sj_of = [&](Cell c) {
+        const auto p = mesh.cell_points(c);
+        const double sj = hex_jacobian(p) > 0 ? hex_scaled_jacobian(p) : -1.0;
+        return sj > 1.0 ? -1.0 : sj;
+    };
+    for (const Vertex& v : moved)
+        for (Cell c : mesh.vertex_cells(v)) sj_before.try_emplace(c.idx(), sj_of(c));
+    // Secant steps on volume(scale), nearly linear; then nodes whose hexes lose more than 0.05 of
+    // scaled Jacobian (or fall below zero) stay where they were and the others make up for them.
+    // The scale stays in [0, 3]: no node leaves the band of three times its (clamped) gap.
+    double scale = 0.0, volume = out.volume_before;
+    for (int round = 0; round < 4; ++round) {
+        const double share = static_cast<double>(std::count(active.begin(), active.end(), 1)) / static_cast<double>(moved.size());
+        if (share <= 0) break;
+        scale = std::clamp(needed / (predicted * share), 0.0, 3.0);
+        volume = apply(scale);
+        const double measured_slope = (volume - out.volume_before) / std::max(scale, 1e-300);
+        if (std::abs(measured_slope) > 0) {
+            scale = std::clamp(scale + (target_volume - volume) / measured_slope, 0.0, 3.0);
+            volume = apply(scale);
+        }
+        std::size_t dropped = 0;
+        for (std::size_t i = 0; i < moved.size(); ++i) {
+            if (!active[i]) continue;
+            for (Cell c : mesh.vertex_cells(moved[i])) {
+                const double now = sj_of(c), before = sj_before[c.idx()];
+                if (now <= 0 || now < before - 0.05) {
+                    active[i] = 0;
+                    ++dropped;
+                    break;
+                }
+            }
+        }
+        if (dropped == 0) break;
         volume = apply(scale);
     }
-    // Refuse the whole move if any hex touching a moved node became inverted.
+    // Whatever the rounds left, no hex may end inverted or 0.05 worse.
     bool valid = true;
-    for (const Vertex& v : moved) {
-        for (Cell c : mesh.vertex_cells(v))
-            if (!(hex_jacobian(mesh.cell_points(c)) > 0)) valid = false;
-        if (!valid) break;
+    for (auto& [c, before] : sj_before) {
+        const double now = sj_of(Cell(c));
+        if (now <= 0 || now < before - 0.05) valid = false;
     }
-    if (!valid) {
+    if (!valid || scale <= 0) {
+        std::fill(active.begin(), active.end(), 0);
         apply(0.0);
         return out;
     }
     out.applied = true;
     out.scale = scale;
     out.volume_after = volume;
-    out.moved = moved.size();
-    for (const Vec3& d : direction) out.max_offset = std::max(out.max_offset, length(d) * scale);
+    for (std::size_t i = 0; i < moved.size(); ++i)
+        if (active[i]) {
+            ++out.moved;
+            out.max_offset = std::max(out.max_offset, length(direction[i]) * scale);
+        }
     return out;
 }
 

@@ -117,7 +117,9 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     // Every boundary node on the unit sphere, up to the triangulation's chord error (5 subdivisions:
     // the deepest point of a flat triangle lies about 1 - cos(edge / sqrt 3) ~ 3e-4 inside).
     for (Vertex v : mesh.vertices())
-        if (mesh.is_boundary(v)) EXPECT_NEAR(length(mesh.position(v)), 1.0, 1e-3) << "vertex " << v.idx();
+        if (mesh.is_boundary(v)) {
+            EXPECT_NEAR(length(mesh.position(v)), 1.0, 1e-3) << "vertex " << v.idx();
+        }
     EXPECT_EQ(boundary_euler_characteristic(mesh), 2);
     // The report agrees with what we measured.
     EXPECT_EQ(result->report.hexes, j.hexes);
@@ -153,7 +155,9 @@ TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
     // d = h sqrt 2 sags d^2 / 8 below the unit sphere.
     const double h = result->report.size, band = 2.0 * (2.0 * h * h / 8.0) + 1e-3;
     for (Vertex v : result->mesh.vertices())
-        if (result->mesh.is_boundary(v)) EXPECT_NEAR(length(result->mesh.position(v)), 1.0, band) << "vertex " << v.idx();
+        if (result->mesh.is_boundary(v)) {
+            EXPECT_NEAR(length(result->mesh.position(v)), 1.0, band) << "vertex " << v.idx();
+        }
     EXPECT_EQ(result->report.stages.back().name, "measure");
     EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "volume");
 }

@@ -71,6 +71,11 @@ public:
     /// std::invalid_argument for a vertex that was not live when the constraints were made, a
     /// curve role without segments, or a surface role when surface() is nullptr.
     void set_role(Vertex v, VertexRole r, std::span<const std::array<Vec3, 2>> curve_segments = {});
+    /// Tethers every surface vertex to where it is now: project() keeps it within `radius` of that
+    /// place (the surface point nearest the clamped position). Sliding then improves shapes without
+    /// letting whole regions drift along the surface, off tips and thin protrusions. 0 removes the
+    /// tether. Throws std::invalid_argument for a negative radius or a mesh of another size.
+    void tether_surface_vertices(const HexMesh& mesh, double radius);
 
 private:
     friend Result<VertexConstraints> make_constraints(const HexMesh&, const ConstraintOptions&);
@@ -84,6 +89,8 @@ private:
     std::vector<std::uint8_t> live_;             // slot -> 1 if the vertex was live
     std::array<std::size_t, 4> counts_{};        // live vertices by role
     std::vector<Vec3> fixed_positions_;          // slot -> position when the constraints were made
+    std::vector<Vec3> anchors_;                  // slot -> tether point of a surface vertex
+    double tether_radius_ = 0.0;
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;

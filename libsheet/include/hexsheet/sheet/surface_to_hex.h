@@ -48,10 +48,25 @@ struct SurfaceToHexOptions {
     /// slides nodes along. 0 (the default): every boundary node slides on the surface; sharp-feature
     /// capture is not done yet.
     double feature_angle_degrees = 0.0;
+    /// Before optimising, pin a boundary node onto every part of the surface farther than half a
+    /// cell from the mesh (tips, thin protrusions), held through the optimisation.
+    bool pin_uncovered = false;
+    /// Surface nodes slide at most this many cell sizes from where the placement put them (free
+    /// sliding lets whole regions drift off ears and tips). 0: no tether.
+    double tether = 0.0;
+    /// Let the surface nodes slide on the surface while optimising (off: they stay where the
+    /// placement put them, except around hexes that stay inverted).
+    bool slide = true;
+    /// With slide off: afterwards let the surface nodes slide around the hexes that are still poor
+    /// (scaled Jacobian below 0.35, two rings), in the optimiser's local mode.
+    bool slide_locally = true;
     /// Run the optimiser (untangle + shape); off leaves the projected mesh as it is.
     bool optimize = true;
     /// The optimiser's settings (threads and progress are taken from here).
     OptimizeOptions optimizer;
+    /// Rounds of the untangling schedule with every boundary node on the surface; hexes still
+    /// inverted after them get the surface nodes around them released (up to three growing rings).
+    int max_untangle_rounds = 15;
     /// After optimising, move the boundary nodes along their normals by a common share of the gap
     /// between their faces and the surface so the volume matches the surface's (the faces are chords
     /// of a curved surface: without this a convex model loses about the mean sagitta times its area).
@@ -80,6 +95,7 @@ struct SurfaceToHexReport {
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t repair_added = 0, repair_removed = 0;
+    std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
     std::size_t placed_inverted = 0; ///< inverted hexes after placing the nodes, before optimising
     std::size_t hexes = 0;           ///< in the result
     std::size_t solid_hexes = 0;     ///< material 1

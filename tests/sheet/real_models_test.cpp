@@ -1,0 +1,64 @@
+// The pipeline on real models from Debian's libcgal-demo (scripts/fetch-data.sh unpacks them into
+// $HEXSHEET_DATA_DIR, default ~/.cache/hexsheet/data). Skipped, with a message, when absent.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "hexsheet/hex/check.h"
+#include "hexsheet/hex/quality_hex.h"
+#include "hexsheet/sheet/surface_fidelity.h"
+#include "hexsheet/sheet/surface_to_hex.h"
+
+namespace hexsheet {
+namespace {
+
+std::filesystem::path model(const std::string& name) {
+    const char* dir = std::getenv("HEXSHEET_DATA_DIR");
+    const char* home = std::getenv("HOME");
+    const std::filesystem::path base = dir ? dir : (home ? std::filesystem::path(home) / ".cache/hexsheet/data" : std::filesystem::path());
+    return base / "data" / "meshes" / name;
+}
+
+struct Case {
+    const char* file;
+    std::size_t hexes;
+    int genus;
+};
+
+class RealModel : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RealModel, MeetsTheContract) {
+    const Case c = GetParam();
+    const auto path = model(c.file);
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = c.hexes;
+    auto result = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    EXPECT_TRUE(check(mesh).ok());
+    // Judged here, not from the report: every hex's scaled Jacobian and volume.
+    double min_sj = 1.0;
+    std::size_t inverted = 0;
+    for (Cell cell : mesh.cells()) {
+        const double sj = hex_scaled_jacobian(mesh.cell_points(cell));
+        inverted += !(sj > 0) || sj > 1.0 + 1e-9;
+        min_sj = std::min(min_sj, sj);
+    }
+    EXPECT_EQ(inverted, 0u);
+    EXPECT_GE(min_sj, 0.3);
+    const double volume = hex_mesh_volume(mesh), enclosed = enclosed_volume(*surface);
+    EXPECT_LE(std::abs(volume - enclosed) / enclosed, 0.005);
+    EXPECT_LE(result->report.fidelity.hausdorff_relative(), 0.015);
+    EXPECT_EQ(result->report.boundary_genus, c.genus);
+    EXPECT_NEAR(static_cast<double>(mesh.cell_count()), static_cast<double>(c.hexes), 0.25 * static_cast<double>(c.hexes));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 6000, 1}, Case{"hand.off", 6000, 0}),
+                         [](const auto& info) { return std::filesystem::path(info.param.file).stem().string(); });
+
+}  // namespace
+}  // namespace hexsheet

@@ -1,0 +1,122 @@
+// End-to-end tests of `hexsheet mesh` through popen: a UV sphere written here as OFF, the summary
+// and the files the command writes judged from outside (check, info, the VTU text, the SVG).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "cli_test_support.h"
+
+namespace hexsheet_cli_test {
+namespace {
+
+// A UV sphere of radius r: poles plus rings, counter-clockwise seen from outside (or reversed).
+void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false) {
+    const int rings = 24, segments = 48;
+    std::ofstream off(path);
+    const int points = 2 + (rings - 1) * segments;
+    const int triangles = 2 * segments * (rings - 1);
+    off << "OFF\n" << points << " " << triangles << " 0\n";
+    off << 0 << " " << 0 << " " << r << "\n";
+    for (int i = 1; i < rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            const double t = std::numbers::pi * i / rings, p = 2 * std::numbers::pi * j / segments;
+            off << r * std::sin(t) * std::cos(p) << " " << r * std::sin(t) * std::sin(p) << " " << r * std::cos(t) << "\n";
+        }
+    off << 0 << " " << 0 << " " << -r << "\n";
+    auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
+    auto tri = [&](int a, int b, int c) {
+        if (inside_out) std::swap(b, c);
+        off << "3 " << a << " " << b << " " << c << "\n";
+    };
+    for (int j = 0; j < segments; ++j) tri(0, ring(1, j), ring(1, j + 1));
+    for (int i = 1; i < rings - 1; ++i)
+        for (int j = 0; j < segments; ++j) {
+            tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+            tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+        }
+    for (int j = 0; j < segments; ++j) tri(points - 1, ring(rings - 1, j + 1), ring(rings - 1, j));
+}
+
+TEST(HexsheetMeshCli, MeshesASphereAndReportsWhatItWrote) {
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "sphere.off", 2.0);
+    const auto out = dir / "sphere.vtu";
+    CommandResult r = run("mesh " + (dir / "sphere.off").string() + " -o " + out.string() + " --cells 2000 --json");
+    ASSERT_EQ(r.status, 0) << r.out;
+    auto j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << r.out;
+    EXPECT_GT(j["hexes"].get<int>(), 1200);
+    EXPECT_LT(j["hexes"].get<int>(), 3000);
+    EXPECT_EQ(j["inverted"].get<int>(), 0);
+    EXPECT_GE(j["min_scaled_jacobian"].get<double>(), 0.3);
+    EXPECT_LT(std::abs(j["volume_change"].get<double>()), 0.005);
+    EXPECT_LT(j["hausdorff_relative"].get<double>(), 0.015);
+    EXPECT_EQ(j["boundary_genus"].get<int>(), 0);
+    EXPECT_TRUE(j["surface"]["closed"].get<bool>());
+    // The surface's volume, against the UV sphere's own volume bounds: below the ball of radius 2.
+    EXPECT_LT(j["surface_volume"].get<double>(), 4.0 / 3.0 * std::numbers::pi * 8.0);
+    EXPECT_GT(j["surface_volume"].get<double>(), 0.97 * 4.0 / 3.0 * std::numbers::pi * 8.0);
+    ASSERT_TRUE(j["stages"].is_array());
+    EXPECT_EQ(j["stages"][0]["name"], "diagnose");
+    // The file: a valid hex mesh with as many cells, and the two cell arrays.
+    EXPECT_EQ(run("check " + out.string()).status, 0);
+    CommandResult info = run("info " + out.string() + " --json");
+    ASSERT_EQ(info.status, 0);
+    auto ij = nlohmann::json::parse(info.out, nullptr, false);
+    EXPECT_EQ(ij["cells"].get<int>(), j["hexes"].get<int>());
+    std::ifstream vtu(out);
+    const std::string text((std::istreambuf_iterator<char>(vtu)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("Name=\"material\""), std::string::npos);
+    EXPECT_NE(text.find("Name=\"scaled_jacobian\""), std::string::npos);
+}
+
+TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "sphere.off", 1.0);
+    CommandResult r = run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "s.vtk").string() + " --cells 1500 --histogram " +
+                          (dir / "sj.svg").string());
+    ASSERT_EQ(r.status, 0) << r.out;
+    for (const char* word : {"surface", "grid", "result", "quality", "volume", "hausdorff", "total"})
+        EXPECT_NE(r.out.find(word), std::string::npos) << word << " missing from:\n" << r.out;
+    std::ifstream svg(dir / "sj.svg");
+    const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    EXPECT_NE(text.find("</svg>"), std::string::npos);
+    EXPECT_TRUE(std::filesystem::exists(dir / "s.vtk"));
+}
+
+TEST(HexsheetMeshCli, FlipsAnInsideOutSurfaceWithANote) {
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "inv.off", 1.0, true);
+    CommandResult r = run("mesh " + (dir / "inv.off").string() + " -o " + (dir / "inv.vtu").string() + " --cells 1500 --json");
+    ASSERT_EQ(r.status, 0) << r.out;
+    auto j = nlohmann::json::parse(r.out, nullptr, false);
+    EXPECT_TRUE(j["surface"]["flipped"].get<bool>());
+    EXPECT_EQ(j["inverted"].get<int>(), 0);
+    EXPECT_GT(j["mesh_volume"].get<double>(), 0.0);
+}
+
+TEST(HexsheetMeshCli, BadInputIsRefusedAndWritesNothing) {
+    const auto dir = temp_dir();
+    const auto out = dir / "never.vtu";
+    CommandResult missing = run_stderr("mesh " + (dir / "absent.off").string() + " -o " + out.string());
+    EXPECT_EQ(missing.status, 2);
+    EXPECT_NE(missing.out.find("absent.off"), std::string::npos) << missing.out;
+    {
+        std::ofstream garbage(dir / "garbage.off");
+        garbage << "OFF\n3 1 0\n0 0 0\n1 0\n";
+    }
+    CommandResult bad = run_stderr("mesh " + (dir / "garbage.off").string() + " -o " + out.string());
+    EXPECT_EQ(bad.status, 2) << bad.out;
+    EXPECT_FALSE(bad.out.empty());
+    CommandResult both = run_stderr("mesh " + (dir / "garbage.off").string() + " -o " + out.string() + " --size 0.1 --cells 100");
+    EXPECT_EQ(both.status, 2);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(run("mesh --help").status, 0);
+}
+
+}  // namespace
+}  // namespace hexsheet_cli_test
