@@ -82,7 +82,7 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
     // scaled Jacobian (or fall below zero) stay where they were and the others make up for them.
     // The scale stays in [0, 3]: no node leaves the band of three times its (clamped) gap.
     double scale = 0.0, volume = out.volume_before;
-    for (int round = 0; round < 4; ++round) {
+    for (int round = 0; round < 6; ++round) {
         const double share = static_cast<double>(std::count(active.begin(), active.end(), 1)) / static_cast<double>(moved.size());
         if (share <= 0) break;
         scale = std::clamp(needed / (predicted * share), 0.0, 3.0);
@@ -107,11 +107,21 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
         if (dropped == 0) break;
         volume = apply(scale);
     }
-    // Whatever the rounds left, no hex may end inverted or 0.05 worse.
-    bool valid = true;
-    for (auto& [c, before] : sj_before) {
-        const double now = sj_of(Cell(c));
-        if (now <= 0 || now < before - 0.05) valid = false;
+    // Whatever the rounds left, no hex may end inverted or 0.05 worse: drop the nodes of any such
+    // hex (at this scale) until none is.
+    bool valid = false;
+    for (int pass = 0; pass < 20 && !valid; ++pass) {
+        valid = true;
+        for (auto& [c, before] : sj_before) {
+            const double now = sj_of(Cell(c));
+            if (now > 0 && now >= before - 0.05) continue;
+            valid = false;
+            for (Vertex v : mesh.cell_vertices(Cell(c))) {
+                const auto it = std::find(moved.begin(), moved.end(), v);
+                if (it != moved.end()) active[static_cast<std::size_t>(it - moved.begin())] = 0;
+            }
+        }
+        if (!valid) volume = apply(scale);
     }
     if (!valid || scale <= 0) {
         std::fill(active.begin(), active.end(), 0);
