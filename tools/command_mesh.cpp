@@ -115,7 +115,7 @@ void register_mesh(CLI::App& app) {
         double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0;
         bool pin = false, hold_surface = false;
         std::size_t cells = 30000;
-        int iterations = 400, threads = 0;
+        int iterations = 60, threads = 0, untangle_rounds = 15;
         bool json = false, no_optimize = false, no_self_intersection = false, no_volume_correction = false;
         WriteOptions write;
     };
@@ -146,6 +146,10 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::IsMember({"mean-ratio", "condition", "scaled-jacobian"}))
         ->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
+    command->add_option("--untangle-rounds", options->untangle_rounds,
+                        "Rounds of the untangling schedule with the nodes on the surface, before releasing nodes around hexes still inverted")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     command->add_option("--time-limit", options->time_limit, "Stop optimising after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber);
     command->add_option("--tether", options->tether,
                         "Surface nodes slide at most this many cell sizes from their placement (0: freely; experimental: it can stall the solver)")
@@ -179,6 +183,7 @@ void register_mesh(CLI::App& app) {
                                  : options->objective == "scaled-jacobian" ? ShapeObjective::scaled_jacobian
                                                                            : ShapeObjective::mean_ratio;
         so.optimizer.max_iterations = options->iterations;
+        so.max_untangle_rounds = options->untangle_rounds;
         so.optimizer.time_limit_seconds = options->time_limit;
         so.optimizer.progress = !global_options().quiet;
         so.check_self_intersections = !options->no_self_intersection;

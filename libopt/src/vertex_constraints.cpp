@@ -87,7 +87,12 @@ Vec3 VertexConstraints::project(Vertex v, const Vec3& p, Vec3* tangent_normal) c
             if (tether_radius_ > 0.0) {
                 const Vec3& anchor = anchors_[slot(v)];
                 const double away = length(s.point - anchor);
-                if (away > tether_radius_) s = surface_->closest(anchor + (s.point - anchor) * (tether_radius_ / away));
+                // A smooth saturation (R tanh(d / R)) rather than a clamp: the step map stays
+                // one-to-one, which the line search needs.
+                if (away > 1e-3 * tether_radius_) {
+                    const double reach = tether_radius_ * std::tanh(away / tether_radius_);
+                    s = surface_->closest(anchor + (s.point - anchor) * (reach / away));
+                }
             }
             result = s.point;
             direction = s.normal;

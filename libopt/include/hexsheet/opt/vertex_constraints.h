@@ -71,8 +71,9 @@ public:
     /// std::invalid_argument for a vertex that was not live when the constraints were made, a
     /// curve role without segments, or a surface role when surface() is nullptr.
     void set_role(Vertex v, VertexRole r, std::span<const std::array<Vec3, 2>> curve_segments = {});
-    /// Tethers every surface vertex to where it is now: project() keeps it within `radius` of that
-    /// place (the surface point nearest the clamped position). Sliding then improves shapes without
+    /// Tethers every surface vertex to where it is now: project() keeps it within about `radius`
+    /// of that place (the surface point nearest anchor + R tanh(d / R) along the way to the free
+    /// projection at distance d: smooth, so a line search still sees a one-to-one step). Sliding then improves shapes without
     /// letting whole regions drift along the surface, off tips and thin protrusions. 0 removes the
     /// tether. Throws std::invalid_argument for a negative radius or a mesh of another size.
     void tether_surface_vertices(const HexMesh& mesh, double radius);

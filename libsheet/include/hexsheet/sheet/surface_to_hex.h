@@ -62,8 +62,15 @@ struct SurfaceToHexOptions {
     bool slide_locally = true;
     /// Run the optimiser (untangle + shape); off leaves the projected mesh as it is.
     bool optimize = true;
-    /// The optimiser's settings (threads and progress are taken from here).
-    OptimizeOptions optimizer;
+    /// The optimiser's settings (threads and progress are taken from here). The pipeline's default
+    /// shape phase is 60 iterations: the scaled-Jacobian polish that follows sets the minimum, and
+    /// on hand.off and knot.off at 30k hexes 400 iterations gained 0.006 and 0.002 of it for 4-5x
+    /// the time.
+    OptimizeOptions optimizer = [] {
+        OptimizeOptions o;
+        o.max_iterations = 60;
+        return o;
+    }();
     /// Rounds of the untangling schedule with every boundary node on the surface; hexes still
     /// inverted after them get the surface nodes around them released (up to three growing rings).
     int max_untangle_rounds = 15;
