@@ -5,6 +5,9 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "cli_common.h"
 #include "hexsheet/sheet/surface_to_hex.h"
@@ -213,13 +216,22 @@ void register_mesh(CLI::App& app) {
             HistogramOptions ho;
             ho.title = "Scaled Jacobian: " + std::filesystem::path(options->input).filename().string() + ", " + std::to_string(r.hexes) + " hexes";
             const std::string svg = scaled_jacobian_histogram_svg(sj, ho);
-            const std::string temporary = options->histogram + ".tmp";
-            {
-                std::ofstream file(temporary, std::ios::binary);
-                file << svg;
-                if (!file) throw Failure{exit_failed, "cannot write " + options->histogram};
+            // Through a temporary file in the same folder, renamed: never a half-written SVG.
+            const std::filesystem::path target(options->histogram);
+            const std::filesystem::path temporary = target.string() + ".tmp-" + std::to_string(::getpid());
+            std::ofstream file(temporary, std::ios::binary);
+            file << svg;
+            file.close();
+            std::error_code ec;
+            if (!file) {
+                std::filesystem::remove(temporary, ec);
+                throw Failure{exit_failed, "--histogram: cannot write " + options->histogram};
             }
-            std::filesystem::rename(temporary, options->histogram);
+            std::filesystem::rename(temporary, target, ec);
+            if (ec) {
+                std::filesystem::remove(temporary, ec);
+                throw Failure{exit_failed, "--histogram: cannot write " + options->histogram + ": " + ec.message()};
+            }
         }
         if (options->json) print_json(report_json(r, options->input, options->output));
         else print_summary(r, options->input, options->output);

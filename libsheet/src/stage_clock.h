@@ -1,5 +1,6 @@
-// Wall-clock time and peak resident memory of one pipeline stage (Linux: VmHWM of
-// /proc/self/status, reset through /proc/self/clear_refs; elsewhere 0).
+// Wall-clock time of one pipeline stage and the process's peak resident memory at its end (Linux:
+// VmHWM of /proc/self/status; elsewhere 0). The peak is never reset (that would hide it from
+// /usr/bin/time and from a program embedding the library), so it is the peak so far.
 #pragma once
 
 #include <chrono>
@@ -11,7 +12,7 @@
 
 namespace hexsheet::detail {
 
-/// Peak resident set size of the process since the last reset_peak_rss(), bytes (0: unknown).
+/// Peak resident set size of the process so far, bytes (0: unknown).
 inline std::size_t peak_rss_bytes() {
     std::ifstream status("/proc/self/status");
     std::string line;
@@ -20,15 +21,9 @@ inline std::size_t peak_rss_bytes() {
     return 0;
 }
 
-/// Starts a new peak (writing 5 to clear_refs resets VmHWM to the current RSS).
-inline void reset_peak_rss() {
-    std::ofstream clear("/proc/self/clear_refs");
-    if (clear) clear << "5";
-}
-
 class StageClock {
 public:
-    explicit StageClock(std::string name) : name_(std::move(name)), start_(std::chrono::steady_clock::now()) { reset_peak_rss(); }
+    explicit StageClock(std::string name) : name_(std::move(name)), start_(std::chrono::steady_clock::now()) {}
     StageReport finish(std::string detail = {}) const {
         StageReport r;
         r.name = name_;

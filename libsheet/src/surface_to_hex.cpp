@@ -110,7 +110,8 @@ std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vec
     }
     if (sizes.empty()) return {0, 0};
     const std::size_t largest = *std::max_element(sizes.begin(), sizes.end());
-    const std::size_t keep_from = std::max(min_hexes, static_cast<std::size_t>(share * static_cast<double>(largest)));
+    // The largest component always stays (a small model at a coarse size is one small component).
+    const std::size_t keep_from = std::min(largest, std::max(min_hexes, static_cast<std::size_t>(share * static_cast<double>(largest))));
     std::size_t removed = 0, islands = 0;
     for (std::size_t id = 0; id < sizes.size(); ++id) islands += sizes[id] < keep_from;
     for (std::size_t s = 0; s < component.size(); ++s)
@@ -319,10 +320,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         if (!inner) return inner.error();
         interface_nodes = inner->copied_from;
         inner_copies = inner->new_vertices;
-        const Property<Cell, int> material = *mesh.find_property<Cell, int>("material");
-        std::vector<Cell> outside;
-        for (Cell c : mesh.cells())
-            if (material[c] == 2) outside.push_back(c);
+        const std::vector<Cell> outside = cells_where_material(mesh, 2);
         if (!outside.empty()) {
             auto outer = pillow(mesh, outside);
             if (!outer) return make_error(ErrorCode::invalid, "the outside could not be pillowed (does the surface touch the background's boundary?): " +
@@ -370,6 +368,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         constraint_options.boundary = BoundaryMode::surface;
         constraint_options.surface = surface;
         constraint_options.feature_angle_degrees = options.feature_angle_degrees;
+        constraint_options.fixed_property.clear();  // as in the place stage: the pipeline decides what is held
         if (options.keep == KeepSides::both)
             for (Vertex v : mesh.vertices())
                 if (mesh.is_boundary(v)) constraint_options.fixed.push_back(v);
@@ -398,6 +397,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
         // them off the surface, one more ring of hexes each time, and untangle that region again.
         OptimizeSummary total = *summary;
+        // One time limit for all the runs below: each gets what is left of it.
+        const double limit = optimizer.time_limit_seconds;
+        auto remaining = [&]() { return limit > 0 ? std::max(limit - total.total_seconds, 1e-3) : 0.0; };
         auto add = [&total](const OptimizeSummary& next) {
             total.after = next.after;
             total.still_inverted = next.still_inverted;
@@ -451,6 +453,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                 if (held[i] == 1) constraints->set_role(Vertex(static_cast<std::int32_t>(i)), VertexRole::surface);
             std::fill(held.begin(), held.end(), 0);
             OptimizeOptions local = optimizer;
+            local.time_limit_seconds = remaining();
             local.local_threshold = 0.35;
             local.rings = 2;
             summary = optimize(mesh, *constraints, local);
@@ -468,16 +471,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     }
 
     // --- volume ---
-    auto material_cells = [&mesh](int value) {
-        std::vector<Cell> out;
-        const Property<Cell, int> material = *mesh.find_property<Cell, int>("material");
-        for (Cell c : mesh.cells())
-            if (material[c] == value) out.push_back(c);
-        return out;
-    };
     if (options.correct_volume) {
         detail::StageClock clock_volume("volume");
-        const detail::VolumeCorrection vc = detail::correct_volume(mesh, material_cells(1), *surface, std::abs(enclosed_volume(*surface)));
+        const detail::VolumeCorrection vc = detail::correct_volume(mesh, cells_where_material(mesh, 1), *surface, std::abs(enclosed_volume(*surface)));
         if (vc.applied) {
             report.volume_correction_scale = vc.scale;
             report.volume_correction_offset = vc.max_offset;
@@ -501,7 +497,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         report.acceptable_share = report.hexes ? static_cast<double>(acceptable) / static_cast<double>(report.hexes) : 0.0;
     }
     report.quality = measure_hex_quality(mesh);
-    const std::vector<Cell> solid_now = material_cells(1);
+    const std::vector<Cell> solid_now = cells_where_material(mesh, 1);
     report.solid_hexes = solid_now.size();
     SurfaceFidelityOptions fidelity_options;
     fidelity_options.threads = options.threads;

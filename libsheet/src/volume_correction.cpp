@@ -74,10 +74,18 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
     auto sj_of = [&](Cell c) {
         const auto p = mesh.cell_points(c);
         const double sj = hex_jacobian(p) > 0 ? hex_scaled_jacobian(p) : -1.0;
-        return sj > 1.0 ? -1.0 : sj;
+        return sj > 1.0 + 1e-9 ? -1.0 : sj;  // Verdict's 1e30 sentinel: degenerate
     };
+    std::unordered_map<std::int32_t, std::size_t> index_of;  // vertex slot -> row in moved
+    for (std::size_t i = 0; i < moved.size(); ++i) index_of.emplace(moved[i].idx(), i);
     for (const Vertex& v : moved)
         for (Cell c : mesh.vertex_cells(v)) sj_before.try_emplace(c.idx(), sj_of(c));
+    // Hexes already inverted or degenerate are left alone: their nodes do not move, and they are
+    // not judged below.
+    for (auto& [c, before] : sj_before)
+        if (before <= 0)
+            for (Vertex v : mesh.cell_vertices(Cell(c)))
+                if (const auto it = index_of.find(v.idx()); it != index_of.end()) active[it->second] = 0;
     // Secant steps on volume(scale), nearly linear; then nodes whose hexes lose more than 0.05 of
     // scaled Jacobian (or fall below zero) stay where they were and the others make up for them.
     // The scale stays in [0, 3]: no node leaves the band of three times its (clamped) gap.
@@ -97,7 +105,7 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
             if (!active[i]) continue;
             for (Cell c : mesh.vertex_cells(moved[i])) {
                 const double now = sj_of(c), before = sj_before[c.idx()];
-                if (now <= 0 || now < before - 0.05) {
+                if (before > 0 && (now <= 0 || now < before - 0.05)) {
                     active[i] = 0;
                     ++dropped;
                     break;
@@ -113,13 +121,12 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
     for (int pass = 0; pass < 20 && !valid; ++pass) {
         valid = true;
         for (auto& [c, before] : sj_before) {
+            if (before <= 0) continue;
             const double now = sj_of(Cell(c));
             if (now > 0 && now >= before - 0.05) continue;
             valid = false;
-            for (Vertex v : mesh.cell_vertices(Cell(c))) {
-                const auto it = std::find(moved.begin(), moved.end(), v);
-                if (it != moved.end()) active[static_cast<std::size_t>(it - moved.begin())] = 0;
-            }
+            for (Vertex v : mesh.cell_vertices(Cell(c)))
+                if (const auto it = index_of.find(v.idx()); it != index_of.end()) active[it->second] = 0;
         }
         if (!valid) volume = apply(scale);
     }

@@ -23,9 +23,11 @@ struct VolumeCorrection {
 
 /// Moves the nodes of the boundary of `solid` so its volume matches `target_volume`, each along
 /// its normal by `scale` times the mean signed gap between its boundary quads' centres and the
-/// surface (the same scale for all, solved by two secant steps). Nothing moves if a hex would
-/// become inverted or if the gaps cannot explain the difference. Cost: one closest-point query per
-/// boundary quad plus two volume sums.
+/// surface (gaps clamped to a tenth of a quad's side; one scale for all, in [0, 3], by secant
+/// steps). Nodes of hexes already inverted or degenerate stay, and so does every node one of whose
+/// hexes would lose more than 0.05 of scaled Jacobian (the others make up for them). Nothing moves
+/// if the gaps cannot explain the difference. Cost: one closest-point query per boundary quad plus
+/// a few volume sums.
 VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double target_volume);
 
 }  // namespace hexsheet::detail

@@ -112,8 +112,15 @@ TEST(HexsheetMeshCli, BadInputIsRefusedAndWritesNothing) {
     CommandResult bad = run_stderr("mesh " + (dir / "garbage.off").string() + " -o " + out.string());
     EXPECT_EQ(bad.status, 2) << bad.out;
     EXPECT_FALSE(bad.out.empty());
-    CommandResult both = run_stderr("mesh " + (dir / "garbage.off").string() + " -o " + out.string() + " --size 0.1 --cells 100");
+    write_sphere_off(dir / "sphere.off", 1.0);
+    CommandResult both = run_stderr("mesh " + (dir / "sphere.off").string() + " -o " + out.string() + " --size 0.1 --cells 100");
     EXPECT_EQ(both.status, 2);
+    EXPECT_NE(both.out.find("excludes"), std::string::npos) << both.out;
+    // A pipeline failure (nothing inside at this size) exits 1 and writes nothing either.
+    ASSERT_EQ(run("grid --dims 2 2 2 --box 10 10 10 11 11 11 -o " + (dir / "far.vtu").string()).status, 0);
+    CommandResult empty = run_stderr("mesh " + (dir / "sphere.off").string() + " -o " + out.string() + " --background " + (dir / "far.vtu").string());
+    EXPECT_EQ(empty.status, 1) << empty.out;
+    EXPECT_NE(empty.out.find("sphere.off"), std::string::npos) << empty.out;
     EXPECT_FALSE(std::filesystem::exists(out));
     EXPECT_EQ(run("mesh --help").status, 0);
 }

@@ -26,7 +26,8 @@ struct CellClassification {
     /// Per cell slot: 1 for a hex on the inside side.
     std::vector<std::uint8_t> inside;
     /// Per cell slot: 1 where the surface passes through the hex, as far as the test can tell: its
-    /// 9 samples disagree, or the surface point closest to its centre lies in its bounding box.
+    /// 9 samples disagree, or (in the paper's two modes only) the surface point closest to its
+    /// centre lies in its bounding box.
     std::vector<std::uint8_t> crossed;
     std::size_t inside_count = 0;
     std::size_t crossed_count = 0;
@@ -41,8 +42,8 @@ struct CellClassification {
     bool paper_mode = false;
 };
 
-/// Classifies every live cell. Cost: winding numbers at every vertex and cell centre and one
-/// closest-point query per cell, in parallel over `threads` (0: all cores).
+/// Classifies every live cell. Cost: winding numbers at every vertex and cell centre (plus one
+/// closest-point query per cell in the paper's modes), in parallel over `threads` (0: all cores).
 CellClassification classify_cells(const HexMesh& mesh, const TriangleSurface& surface, const WindingNumber& winding, GroupRule rule,
                                   int threads = 0);
 

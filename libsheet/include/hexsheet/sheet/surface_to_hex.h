@@ -38,7 +38,8 @@ enum class KeepSides {
 struct SurfaceToHexOptions {
     /// Edge length of the background cubes; 0: sized from target_hexes.
     double size = 0.0;
-    /// With size 0: about this many hexes in the result (inside side).
+    /// With size 0: about this many hexes in the result (the solid with KeepSides::inside, the
+    /// whole box with KeepSides::both).
     std::size_t target_hexes = 30000;
     /// Instead of a grid, this hex mesh (copied) is the background.
     const HexMesh* background = nullptr;
@@ -62,7 +63,8 @@ struct SurfaceToHexOptions {
     bool slide_locally = true;
     /// Run the optimiser (untangle + shape); off leaves the projected mesh as it is.
     bool optimize = true;
-    /// The optimiser's settings (threads and progress are taken from here). The pipeline's default
+    /// The optimiser's settings; its threads are overridden by `threads` below, and it prints its
+    /// own progress on stderr when `optimizer.progress` is set or a `progress` callback is given. The pipeline's default
     /// shape phase is 60 iterations: the scaled-Jacobian polish that follows sets the minimum, and
     /// on hand.off and knot.off at 30k hexes 400 iterations gained 0.006 and 0.002 of it for 4-5x
     /// the time.
@@ -72,7 +74,8 @@ struct SurfaceToHexOptions {
         return o;
     }();
     /// Rounds of the untangling schedule with every boundary node on the surface; hexes still
-    /// inverted after them get the surface nodes around them released (up to three growing rings).
+    /// inverted after them get the surface nodes around them released (up to four growing rings).
+    /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
     /// After optimising, move the boundary nodes along their normals by a common share of the gap
     /// between their faces and the surface so the volume matches the surface's (the faces are chords
@@ -85,7 +88,7 @@ struct SurfaceToHexOptions {
     std::function<void(std::string_view)> progress;
 };
 
-/// One stage's wall-clock time and the peak resident memory of the process during it.
+/// One stage's wall-clock time and the peak resident memory of the process so far (at its end).
 struct StageReport {
     std::string name;
     double seconds = 0.0;
