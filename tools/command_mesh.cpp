@@ -155,7 +155,7 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--time-limit", options->time_limit, "Stop optimising after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber);
     command->add_option("--tether", options->tether,
-                        "Surface nodes slide at most this many cell sizes from their placement (0: freely; experimental: it can stall the solver)")
+                        "Weight of springs holding the surface nodes near where they were placed (0: they slide freely)")
         ->check(CLI::NonNegativeNumber);
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");

@@ -90,6 +90,14 @@ const double* HexObjective::target_inverse(std::size_t cell_index) const {
     return target_inverse_.empty() ? nullptr : target_inverse_[cell_index].data();
 }
 
+void HexObjective::set_anchors(const std::vector<Vec3>& anchors, double weight) {
+    anchors_.clear();
+    anchor_weight_ = weight;
+    if (weight <= 0.0) return;
+    for (std::size_t i = 0; i < anchors.size() && i < movable_.size(); ++i)
+        if (std::isfinite(anchors[i].x)) anchors_.emplace_back(i, anchors[i] / length_scale_);
+}
+
 double HexObjective::evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats) const {
     for (std::size_t i = 0; i < movable_.size(); ++i)
         positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} * length_scale_;
@@ -199,6 +207,16 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         s.nonpositive += a.nonpositive;
         if (gradient && b > 0)
             for (std::size_t i = 0; i < n; ++i) gradient[i] += a.gradient[i];
+    }
+    // The springs: weight |x - a|^2 each (variables are in units of the length scale).
+    for (const auto& [i, a] : anchors_) {
+        const Vec3 d = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} - a;
+        sum += anchor_weight_ * squared_length(d);
+        if (gradient) {
+            gradient[3 * i] += 2.0 * anchor_weight_ * d.x;
+            gradient[3 * i + 1] += 2.0 * anchor_weight_ * d.y;
+            gradient[3 * i + 2] += 2.0 * anchor_weight_ * d.z;
+        }
     }
     const double norm = term_count() > 0 ? 1.0 / static_cast<double>(term_count()) : 0.0;
     if (gradient)

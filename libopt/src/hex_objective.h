@@ -10,6 +10,7 @@
 #include <memory>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "hex_terms.h"
@@ -60,6 +61,12 @@ public:
     /// propagate (the solvers treat them as failed evaluations).
     double evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats = nullptr) const;
 
+    /// Springs that hold vertices near anchors: `anchors[i]` (world coordinates; NaN: none) for
+    /// movable vertex i, each adding weight |x - a|^2 / length_scale^2 to the objective as if it
+    /// were one more term. Sliding surface vertices use them so whole regions cannot drift along the
+    /// surface. Empty or weight 0: none.
+    void set_anchors(const std::vector<Vec3>& anchors, double weight);
+
     /// The 8 vertex slots of one cell of the objective: used by the trust-region solver to build
     /// residual blocks.
     std::array<std::int32_t, 8> cell_slots(std::size_t cell_index) const {
@@ -89,6 +96,8 @@ private:
     std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets
     double length_scale_ = 1.0;
     int threads_ = 0;
+    std::vector<std::pair<std::size_t, Vec3>> anchors_;  // (movable index, anchor in variable units)
+    double anchor_weight_ = 0.0;
     // A task arena of the requested size, built once, and one accumulator per block of cells
     // (its gradient buffer allocated by the first evaluation with a gradient, then reused).
     std::unique_ptr<tbb::task_arena> arena_;

@@ -141,6 +141,9 @@ public:
         summary_.optimized_cells = sel.term_cells.size();
         HexObjective objective(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads);
         objective_ = &objective;
+        // The tether's springs hold in every phase (untangling included: that is where whole regions
+        // drift along the surface).
+        if (constraints_.tether_weight() > 0.0) objective.set_anchors(tether_anchors(objective), constraints_.tether_weight());
 
         State input = snapshot(objective.variables());
         input_ = input;
@@ -285,6 +288,14 @@ private:
         if (!options_.progress) return;
         std::fprintf(stderr, "  %s: min scaled Jacobian %.4f -> %.4f, mean %.4f -> %.4f, %s\n", phase, from.min_scaled_jacobian, to.min_scaled_jacobian,
                      from.mean_scaled_jacobian, to.mean_scaled_jacobian, kept ? "kept" : "discarded");
+    }
+
+    /// The tether anchors of the objective's movable vertices (NaN for those not on the surface).
+    std::vector<Vec3> tether_anchors(const HexObjective& objective) const {
+        std::vector<Vec3> anchors(objective.movable().size(), Vec3{std::nan(""), 0.0, 0.0});
+        for (std::size_t i = 0; i < anchors.size(); ++i)
+            if (constraints_.role(objective.movable()[i]) == VertexRole::surface) anchors[i] = constraints_.anchor(objective.movable()[i]);
+        return anchors;
     }
 
     void polish(const HexObjective& objective, std::vector<double>& x) {

@@ -83,17 +83,7 @@ Vec3 VertexConstraints::project(Vertex v, const Vec3& p, Vec3* tangent_normal) c
             result = fixed_positions_[slot(v)];
             break;
         case VertexRole::surface: {
-            SurfacePoint s = surface_->closest(p);
-            if (tether_radius_ > 0.0) {
-                const Vec3& anchor = anchors_[slot(v)];
-                const double away = length(s.point - anchor);
-                // A smooth saturation (R tanh(d / R)) rather than a clamp: the step map stays
-                // one-to-one, which the line search needs.
-                if (away > 1e-3 * tether_radius_) {
-                    const double reach = tether_radius_ * std::tanh(away / tether_radius_);
-                    s = surface_->closest(anchor + (s.point - anchor) * (reach / away));
-                }
-            }
+            const SurfacePoint s = surface_->closest(p);
             result = s.point;
             direction = s.normal;
             break;
@@ -141,12 +131,12 @@ void VertexConstraints::set_role(Vertex v, VertexRole r, std::span<const std::ar
     }
 }
 
-void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double radius) {
-    if (!(radius >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the radius must be >= 0");
+void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double weight) {
+    if (!(weight >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the weight must be >= 0");
     if (mesh.vertex_slots() != roles_.size())
         throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the mesh has " + std::to_string(mesh.vertex_slots()) +
                                     " vertex slots, the constraints " + std::to_string(roles_.size()));
-    tether_radius_ = radius;
+    tether_weight_ = weight;
     anchors_.assign(roles_.size(), Vec3{});
     for (Vertex v : mesh.vertices()) anchors_[slot(v)] = mesh.position(v);
 }

@@ -384,7 +384,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                     constraints->set_role(v, VertexRole::fixed);
                     held[static_cast<std::size_t>(v.idx())] = 1;
                 }
-        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether * report.size);
+        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether);
         OptimizeOptions optimizer = options.optimizer;
         // A fresh placement untangles in a few rounds or not at all with the nodes on the surface
         // (where a thin part puts both sides within a cell): the release below handles the rest.

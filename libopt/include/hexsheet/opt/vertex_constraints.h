@@ -71,12 +71,16 @@ public:
     /// std::invalid_argument for a vertex that was not live when the constraints were made, a
     /// curve role without segments, or a surface role when surface() is nullptr.
     void set_role(Vertex v, VertexRole r, std::span<const std::array<Vec3, 2>> curve_segments = {});
-    /// Tethers every surface vertex to where it is now: project() keeps it within about `radius`
-    /// of that place (the surface point nearest anchor + R tanh(d / R) along the way to the free
-    /// projection at distance d: smooth, so a line search still sees a one-to-one step). Sliding then improves shapes without
-    /// letting whole regions drift along the surface, off tips and thin protrusions. 0 removes the
-    /// tether. Throws std::invalid_argument for a negative radius or a mesh of another size.
-    void tether_surface_vertices(const HexMesh& mesh, double radius);
+    /// Tethers every surface vertex to where it is now by a spring: the L-BFGS optimiser adds
+    /// weight |x - anchor|^2 / h^2 per surface vertex to its objective (h the mean edge length; a
+    /// term of the mean counts 1), so sliding improves shapes without letting whole regions drift
+    /// along the surface, off tips and thin protrusions. 0 removes the tether. The trust-region
+    /// solver ignores it. Throws std::invalid_argument for a negative weight or a mesh of another
+    /// size.
+    void tether_surface_vertices(const HexMesh& mesh, double weight);
+    /// The tether: its weight (0: none) and a vertex's anchor.
+    double tether_weight() const { return tether_weight_; }
+    const Vec3& anchor(Vertex v) const { return anchors_[static_cast<std::size_t>(v.idx())]; }
 
 private:
     friend Result<VertexConstraints> make_constraints(const HexMesh&, const ConstraintOptions&);
@@ -91,7 +95,7 @@ private:
     std::array<std::size_t, 4> counts_{};        // live vertices by role
     std::vector<Vec3> fixed_positions_;          // slot -> position when the constraints were made
     std::vector<Vec3> anchors_;                  // slot -> tether point of a surface vertex
-    double tether_radius_ = 0.0;
+    double tether_weight_ = 0.0;
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;

@@ -52,8 +52,10 @@ struct SurfaceToHexOptions {
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
     bool pin_uncovered = false;
-    /// Surface nodes slide at most this many cell sizes from where the placement put them (free
-    /// sliding lets whole regions drift off ears and tips). 0: no tether.
+    /// Springs from the surface nodes to where the placement put them, of this weight (one term of
+    /// the objective's mean per node at one edge length away; see
+    /// VertexConstraints::tether_surface_vertices): free sliding lets whole regions drift off ears
+    /// and tips. 0: none.
     double tether = 0.0;
     /// Let the surface nodes slide on the surface while optimising (off: they stay where the
     /// placement put them, except around hexes that stay inverted).
