@@ -391,8 +391,25 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         optimizer.max_untangle_rounds = std::min(optimizer.max_untangle_rounds, options.max_untangle_rounds);
         optimizer.threads = options.threads;
         optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
+        // Untangling works through the mean-ratio barrier whatever the shape objective: with the
+        // condition number as the barrier bunny00's 80 placed inverted hexes stayed inverted.
+        std::optional<OptimizeSummary> untangled;
+        if (optimizer.objective != ShapeObjective::mean_ratio && report.placed_inverted > 0) {
+            OptimizeOptions first = optimizer;
+            first.objective = ShapeObjective::mean_ratio;
+            auto run = untangle(mesh, *constraints, first);
+            if (!run) return run.error();
+            untangled = std::move(*run);
+        }
         auto summary = optimize(mesh, *constraints, optimizer);
         if (!summary) return summary.error();
+        if (untangled) {
+            summary->before = untangled->before;
+            summary->iterations += untangled->iterations;
+            summary->untangle_rounds += untangled->untangle_rounds;
+            summary->untangle_seconds += untangled->total_seconds;
+            summary->total_seconds += untangled->total_seconds;
+        }
         // Where hexes stay inverted, the surface constraint is what holds them (a node pinned to a
         // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
         // them off the surface, one more ring of hexes each time, and untangle that region again.

@@ -3,6 +3,7 @@
 // analytic surfaces, the topology of the boundary.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -160,6 +161,26 @@ TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
         }
     EXPECT_EQ(result->report.stages.back().name, "measure");
     EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "volume");
+}
+
+TEST(SurfaceToHex, ConditionObjectiveStillUntanglesTheFreshSheets) {
+    // A lumpy sphere (examples/surfaces/make_surface.py's blob) whose placed sheets hold inverted
+    // hexes. The case that needs the mean-ratio untangling first is bunny00.off at 30k hexes (80
+    // placed inverted hexes stayed inverted with the condition barrier, 141 s): too slow for this
+    // suite; this one passes either way and guards the path.
+    TriangleArrays blob = cases::icosphere(4, 1.0);
+    for (Vec3& p : blob.points) {
+        const double t = std::acos(std::clamp(p.z, -1.0, 1.0)), f = std::atan2(p.y, p.x);
+        p = p * (1.0 + 0.2 * std::sin(3 * t) * std::cos(4 * f) + 0.1 * std::cos(5 * t));
+    }
+    SurfaceToHexOptions options;
+    options.target_hexes = 2000;
+    options.optimizer.objective = ShapeObjective::condition;
+    auto result = surface_to_hex(surface_of(std::move(blob)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_GT(result->report.placed_inverted, 0u);
+    test::expect_valid(result->mesh, "blob");
+    EXPECT_EQ(judge(result->mesh).inverted, 0u);
 }
 
 TEST(SurfaceToHex, TorusKeepsItsGenus) {
