@@ -118,7 +118,7 @@ void register_mesh(CLI::App& app) {
         double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0;
         bool pin = false, hold_surface = false;
         std::size_t cells = 30000;
-        int iterations = 60, threads = 0, untangle_rounds = 15;
+        int iterations = 60, threads = 0, untangle_rounds = 15, polish = 50;
         bool json = false, no_optimize = false, no_self_intersection = false, no_volume_correction = false;
         WriteOptions write;
     };
@@ -149,6 +149,9 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::IsMember({"mean-ratio", "condition", "scaled-jacobian"}))
         ->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
+    command->add_option("--polish", options->polish, "Iterations of the scaled-Jacobian polish (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--untangle-rounds", options->untangle_rounds,
                         "Rounds of the untangling schedule with the nodes on the surface, before releasing nodes around hexes still inverted")
         ->check(CLI::PositiveNumber)
@@ -187,6 +190,7 @@ void register_mesh(CLI::App& app) {
                                                                            : ShapeObjective::mean_ratio;
         so.optimizer.max_iterations = options->iterations;
         so.max_untangle_rounds = options->untangle_rounds;
+        so.optimizer.polish_iterations = options->polish;
         so.optimizer.time_limit_seconds = options->time_limit;
         so.optimizer.progress = !global_options().quiet;
         so.check_self_intersections = !options->no_self_intersection;
