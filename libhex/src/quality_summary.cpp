@@ -31,6 +31,17 @@ double mean_cell_volume(const HexMesh& mesh) {
     return n ? sum / static_cast<double>(n) : 0.0;
 }
 
+double mean_edge_length(const HexMesh& mesh) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (Edge e : mesh.edges()) {
+        const auto& ends = mesh.edge_vertices(e);
+        sum += length(mesh.position(ends[1]) - mesh.position(ends[0]));
+        ++n;
+    }
+    return n == 0 ? 0.0 : sum / static_cast<double>(n);
+}
+
 std::vector<HexMetrics> cell_metrics(const HexMesh& mesh) {
     const double average = mean_cell_volume(mesh);
     std::vector<HexMetrics> out;

@@ -6,6 +6,8 @@
 // vertex -> (cell, corner), vertex -> boundary quads), so the sweeps allocate nothing.
 #include "hexsheet/opt/smooth.h"
 
+#include "hexsheet/hex/quality_summary.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -111,17 +113,6 @@ BoundaryQuads boundary_quads(const HexMesh& mesh) {
     for (std::size_t k = 0; k < b.quads.size(); ++k)
         for (std::int32_t v : b.quads[k]) b.of_vertex.items[static_cast<std::size_t>(count[static_cast<std::size_t>(v)]++)] = static_cast<std::int32_t>(k);
     return b;
-}
-
-double mean_edge_length(const HexMesh& mesh) {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (Edge e : mesh.edges()) {
-        const auto& ends = mesh.edge_vertices(e);
-        sum += length(mesh.position(ends[1]) - mesh.position(ends[0]));
-        ++n;
-    }
-    return n == 0 ? 0.0 : sum / static_cast<double>(n);
 }
 
 Vec3 mean_of_row(const Csr& neighbours, std::size_t row, const std::vector<Vec3>& pos) {

@@ -1,3 +1,4 @@
+#include "hexsheet/hex/quality_summary.h"
 #include "hexsheet/sheet/surface_to_hex.h"
 
 #include <tbb/global_control.h>
@@ -34,17 +35,6 @@ std::string count_text(std::size_t n) {
         out += digits[i];
     }
     return out;
-}
-
-double mean_edge_length(const HexMesh& mesh) {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (Edge e : mesh.edges()) {
-        const auto& ab = mesh.edge_vertices(e);
-        sum += length(mesh.position(ab[1]) - mesh.position(ab[0]));
-        ++n;
-    }
-    return n ? sum / static_cast<double>(n) : 0.0;
 }
 
 std::vector<Cell> cells_where_material(const HexMesh& mesh, int value) {

@@ -69,3 +69,16 @@ TEST(QualitySummary, RoundOffAtTheEndsOfARangeIsStillAcceptable) {
 
 }  // namespace
 }  // namespace hexsheet
+
+namespace hexsheet {
+namespace {
+
+TEST(MeanEdgeLength, CountsEveryEdgeOnce) {
+    EXPECT_EQ(mean_edge_length(HexMesh{}), 0.0);
+    EXPECT_DOUBLE_EQ(mean_edge_length(make_grid(2, 1, 1, {0, 0, 0}, {2, 1, 1})), 1.0);
+    // 2 x 1 x 1 cells of 2 x 1 x 1: 8 edges of length 2 along x, 6 along y and 6 along z of 1.
+    EXPECT_DOUBLE_EQ(mean_edge_length(make_grid(2, 1, 1, {0, 0, 0}, {4, 1, 1})), (8 * 2.0 + 12 * 1.0) / 20.0);
+}
+
+}  // namespace
+}  // namespace hexsheet

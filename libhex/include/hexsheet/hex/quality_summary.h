@@ -27,6 +27,9 @@ std::optional<AcceptableRange> hex_acceptable_range(std::string_view metric);
 /// metrics (relative_size_squared, shape_and_size, shear_and_size) compare against.
 double mean_cell_volume(const HexMesh& mesh);
 
+/// The mean length of the live edges (0 for a mesh without edges): the mesh's length scale.
+double mean_edge_length(const HexMesh& mesh);
+
 /// All hex metrics of every live cell, in cell order, size metrics against mean_cell_volume.
 std::vector<HexMetrics> cell_metrics(const HexMesh& mesh);
 
