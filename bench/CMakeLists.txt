@@ -35,4 +35,5 @@ target_link_libraries(opt_bench PRIVATE hexsheet::opt hexsheet::sheet hexsheet_w
 
 # Fast winding number on an 80k-triangle sphere: build, queries per second at accuracy 1-3, exact().
 add_executable(winding_number_bench winding_number_bench.cpp)
+target_include_directories(winding_number_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/surface_cases.h
 target_link_libraries(winding_number_bench PRIVATE hexsheet::sheet benchmark::benchmark_main hexsheet_warnings)

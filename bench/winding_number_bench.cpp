@@ -10,52 +10,21 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <map>
 #include <random>
-#include <utility>
 #include <vector>
 
 #include "hexsheet/sheet/winding_number.h"
+#include "surface_cases.h"
 
 namespace {
 
 using namespace hexsheet;
 
-struct Sphere {
-    std::vector<Vec3> points;
-    std::vector<std::array<std::int32_t, 3>> triangles;
-};
-
-/// Unit icosphere with 20 * 4^level triangles, outward oriented.
-Sphere icosphere(int level) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    Sphere s;
-    s.points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-    s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                   {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (Vec3& p : s.points) p /= length(p);
-    for (int l = 0; l < level; ++l) {
-        std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> midpoints;
-        auto midpoint = [&](std::int32_t a, std::int32_t b) {
-            const auto key = std::minmax(a, b);
-            if (auto it = midpoints.find(key); it != midpoints.end()) return it->second;
-            const Vec3 m = s.points[static_cast<std::size_t>(a)] + s.points[static_cast<std::size_t>(b)];
-            s.points.push_back(m / length(m));
-            return midpoints.emplace(key, static_cast<std::int32_t>(s.points.size() - 1)).first->second;
-        };
-        std::vector<std::array<std::int32_t, 3>> finer;
-        for (const auto& [a, b, c] : s.triangles) {
-            const std::int32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-            finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-        }
-        s.triangles = std::move(finer);
-    }
-    return s;
-}
+/// The unit icosphere of tests/surface_cases.h: 20 * 4^level triangles, outward oriented.
+using Sphere = cases::TriangleArrays;
 
 const Sphere& sphere() {
-    static const Sphere s = icosphere(6);  // 81,920 triangles
+    static const Sphere s = cases::icosphere(6, 1.0);  // 81,920 triangles
     return s;
 }
 

@@ -1,7 +1,7 @@
 // The optimiser's benchmark cases, seeded and reproducible, shared by tests/opt and bench/.
 //
-// Three families of hex meshes with inverted hexes to untangle, and a triangle sphere for the
-// sliding-boundary runs:
+// Three families of hex meshes with inverted hexes to untangle, and (from tests/surface_cases.h,
+// included here) a triangle sphere for the sliding-boundary runs:
 //
 //   perturbed_grid(n, a, seed)    n^3 hexes of [0,1]^3, interior vertices jittered by +-a h.
 //   ball_mapped_grid(n, a, seed)  n^3 hexes of [-1,1]^3 mapped onto the unit ball (elliptical map), then
@@ -9,7 +9,8 @@
 //   pillowed_ball(n, a, seed)     the hexes of an n^3 grid of [-1,1]^3 inside a ball, one pillow
 //                                 layer whose outer nodes lie on the sphere of radius 0.9, then
 //                                 interior vertices jittered by +-a h.
-//   icosphere(s, r)               a subdivided icosahedron on the sphere of radius r.
+//   icosphere(s, r)               a subdivided icosahedron on the sphere of radius r
+//                                 (surface_cases.h, with TriangleArrays and torus).
 //
 // In every hex case the boundary vertices are exactly the ones the optimiser should keep fixed
 // (or slide on the surface); `mesh.is_boundary(v)` finds them. `inverted_hex_count` is the
@@ -29,7 +30,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -41,6 +41,7 @@
 #include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/hex/vec3.h"
 #include "hexsheet/sheet/pillow.h"
+#include "surface_cases.h"
 
 namespace hexsheet::cases {
 
@@ -169,55 +170,6 @@ inline HexMesh pillowed_ball(int n, double amplitude, std::uint32_t seed = defau
     mesh.collect_garbage();  // drops the set's old hexes, which pillow deleted
     detail::jitter_interior(mesh, amplitude * h, seed);
     return mesh;
-}
-
-/// A closed triangle surface as arrays, ready for TriangleSurface::from_triangles.
-struct TriangleArrays {
-    std::vector<Vec3> points;
-    std::vector<std::array<std::int32_t, 3>> triangles;  ///< indices into points, counter-clockwise seen from outside
-};
-
-/// A subdivided icosahedron on the sphere of radius `radius` about the origin: 20·4^s triangles,
-/// 10·4^s + 2 points, every edge in exactly two triangles, normals (b−a)×(c−a) pointing outward.
-/// Each subdivision splits every triangle into four at its edge midpoints, projected onto the
-/// sphere. @param[in] subdivisions  0..10; @param[in] radius  > 0. Cost: linear in the output.
-inline TriangleArrays icosphere(int subdivisions, double radius) {
-    if (subdivisions < 0 || subdivisions > 10)
-        throw std::invalid_argument("icosphere: subdivisions must be in 0..10, got " + std::to_string(subdivisions));
-    if (!(radius > 0.0) || !std::isfinite(radius))
-        throw std::invalid_argument("icosphere: radius must be finite and > 0, got " + std::to_string(radius));
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    TriangleArrays out;
-    out.points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                  {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-    out.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                     {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (Vec3& p : out.points) p = p / length(p);
-    for (int s = 0; s < subdivisions; ++s) {
-        std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> midpoint_of;
-        auto midpoint = [&](std::int32_t a, std::int32_t b) {
-            auto key = a < b ? std::pair{a, b} : std::pair{b, a};
-            auto it = midpoint_of.find(key);
-            if (it != midpoint_of.end()) return it->second;
-            Vec3 m = out.points[static_cast<std::size_t>(a)] + out.points[static_cast<std::size_t>(b)];
-            out.points.push_back(m / length(m));
-            auto index = static_cast<std::int32_t>(out.points.size() - 1);
-            midpoint_of.emplace(key, index);
-            return index;
-        };
-        std::vector<std::array<std::int32_t, 3>> finer;
-        finer.reserve(out.triangles.size() * 4);
-        for (const auto& [a, b, c] : out.triangles) {
-            std::int32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-            finer.push_back({a, ab, ca});
-            finer.push_back({b, bc, ab});
-            finer.push_back({c, ca, bc});
-            finer.push_back({ab, bc, ca});
-        }
-        out.triangles = std::move(finer);
-    }
-    for (Vec3& p : out.points) p *= radius;
-    return out;
 }
 
 }  // namespace hexsheet::cases

@@ -14,14 +14,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "hexsheet/opt/triangle_surface.h"
+#include "surface_cases.h"
 
 namespace hexsheet {
 namespace {
@@ -55,52 +56,14 @@ Soup cube(Vec3 lo = {0, 0, 0}, double size = 1) {
     return s;
 }
 
-// The icosahedron on the unit sphere (12 vertices, 20 triangles facing out), subdivided
-// `levels` times with new vertices pushed onto the sphere.
-Soup icosphere(int levels) {
-    const double g = (1 + std::sqrt(5.0)) / 2;
-    Soup s;
-    for (Vec3 p : {Vec3(-1, g, 0), Vec3(1, g, 0), Vec3(-1, -g, 0), Vec3(1, -g, 0), Vec3(0, -1, g), Vec3(0, 1, g), Vec3(0, -1, -g),
-                   Vec3(0, 1, -g), Vec3(g, 0, -1), Vec3(g, 0, 1), Vec3(-g, 0, -1), Vec3(-g, 0, 1)})
-        s.points.push_back(p / length(p));
-    s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                   {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (int level = 0; level < levels; ++level) {
-        std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> middle;
-        auto mid = [&](std::int32_t a, std::int32_t b) {
-            const auto key = std::minmax(a, b);
-            const auto found = middle.find(key);
-            if (found != middle.end()) return found->second;
-            const Vec3 m = 0.5 * (s.points[static_cast<std::size_t>(a)] + s.points[static_cast<std::size_t>(b)]);
-            s.points.push_back(m / length(m));
-            return middle[key] = static_cast<std::int32_t>(s.points.size() - 1);
-        };
-        Triangles finer;
-        for (auto [a, b, c] : s.triangles) {
-            const auto ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-            finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
-        }
-        s.triangles = std::move(finer);
-    }
-    return s;
-}
+Soup soup_of(cases::TriangleArrays t) { return {std::move(t.points), std::move(t.triangles)}; }
 
-// A torus (radii 2 and 0.5) as an n x m grid of quads, each split in two, facing out.
-Soup torus(int n, int m) {
-    Soup s;
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < m; ++j) {
-            const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
-            s.points.push_back({(2 + 0.5 * std::cos(v)) * std::cos(u), (2 + 0.5 * std::cos(v)) * std::sin(u), 0.5 * std::sin(v)});
-        }
-    auto id = [&](int i, int j) { return static_cast<std::int32_t>((i % n) * m + (j % m)); };
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < m; ++j) {
-            s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    return s;
-}
+// The icosahedron on the unit sphere (12 vertices, 20 triangles facing out), subdivided
+// `levels` times with new vertices pushed onto the sphere (tests/surface_cases.h).
+Soup icosphere(int levels) { return soup_of(cases::icosphere(levels, 1.0)); }
+
+// A torus (radii 2 and 0.5) as an n x m grid of quads, each split in two, facing out (tests/surface_cases.h).
+Soup torus(int n, int m) { return soup_of(cases::torus(2.0, 0.5, n, m)); }
 
 bool contains(const std::vector<std::string>& findings, const std::string& text) {
     return std::any_of(findings.begin(), findings.end(), [&](const std::string& f) { return f.find(text) != std::string::npos; });

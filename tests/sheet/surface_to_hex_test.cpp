@@ -20,22 +20,6 @@ namespace {
 
 using cases::TriangleArrays;
 
-TriangleArrays torus(double big_r, double small_r, int nu, int nv) {
-    TriangleArrays out;
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
-            out.points.push_back({(big_r + small_r * std::cos(v)) * std::cos(u), (big_r + small_r * std::cos(v)) * std::sin(u), small_r * std::sin(v)});
-        }
-    auto id = [&](int i, int j) { return static_cast<std::int32_t>((i % nu) * nv + (j % nv)); };
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            out.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            out.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    return out;
-}
-
 TriangleSurface surface_of(TriangleArrays t) {
     auto s = TriangleSurface::from_triangles(std::move(t.points), std::move(t.triangles));
     EXPECT_TRUE(static_cast<bool>(s));
@@ -184,7 +168,7 @@ TEST(SurfaceToHex, ConditionObjectiveStillUntanglesTheFreshSheets) {
 }
 
 TEST(SurfaceToHex, TorusKeepsItsGenus) {
-    const TriangleSurface t = surface_of(torus(1.0, 0.4, 96, 48));
+    const TriangleSurface t = surface_of(cases::torus(1.0, 0.4, 96, 48));
     SurfaceToHexOptions options;
     options.target_hexes = 5000;
     options.correct_volume = false;
@@ -259,7 +243,7 @@ TEST(SurfaceToHex, KeepBothGivesTwoConformalMaterialsFillingTheBox) {
 }
 
 TEST(SurfaceToHex, EveryGroupingRuleGivesAValidMesh) {
-    const TriangleSurface t = surface_of(torus(1.0, 0.4, 64, 32));
+    const TriangleSurface t = surface_of(cases::torus(1.0, 0.4, 64, 32));
     std::map<GroupRule, std::size_t> inside;
     for (GroupRule rule : {GroupRule::winding, GroupRule::fraction, GroupRule::all_inside, GroupRule::all_outside}) {
         SurfaceToHexOptions options;

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <numbers>
 #include <random>
 #include <span>
@@ -22,70 +21,15 @@
 #include <utility>
 #include <vector>
 
+#include "surface_cases.h"
+
 namespace hexsheet {
 namespace {
 
 using Triangles = std::vector<std::array<std::int32_t, 3>>;
 
-struct Surface {
-    std::vector<Vec3> points;
-    Triangles triangles;
-};
-
-/// Unit icosphere: the icosahedron, each triangle split in four `level` times, vertices pushed
-/// onto the sphere. 20 * 4^level triangles, outward oriented.
-Surface icosphere(int level, double radius = 1.0, Vec3 centre = {}) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    Surface s;
-    s.points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-    s.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                   {3, 9, 4},  {3, 4, 2}, {3, 2, 6}, {3, 6, 8},  {3, 8, 9},   {4, 9, 5}, {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (Vec3& p : s.points) p /= length(p);
-    for (int l = 0; l < level; ++l) {
-        std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> midpoints;
-        auto midpoint = [&](std::int32_t a, std::int32_t b) {
-            auto key = std::minmax(a, b);
-            auto it = midpoints.find(key);
-            if (it != midpoints.end()) return it->second;
-            Vec3 m = s.points[static_cast<std::size_t>(a)] + s.points[static_cast<std::size_t>(b)];
-            s.points.push_back(m / length(m));
-            const auto index = static_cast<std::int32_t>(s.points.size() - 1);
-            midpoints.emplace(key, index);
-            return index;
-        };
-        Triangles finer;
-        for (const auto& [a, b, c] : s.triangles) {
-            const std::int32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-            finer.push_back({a, ab, ca});
-            finer.push_back({b, bc, ab});
-            finer.push_back({c, ca, bc});
-            finer.push_back({ab, bc, ca});
-        }
-        s.triangles = std::move(finer);
-    }
-    for (Vec3& p : s.points) p = centre + radius * p;
-    return s;
-}
-
-/// Torus around the z axis, tube radius `minor` around the circle of radius `major`, nu x nv quads
-/// split in two, outward oriented (d/du x d/dv points out).
-Surface torus(double major, double minor, int nu, int nv) {
-    Surface s;
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
-            s.points.push_back(
-                {(major + minor * std::cos(v)) * std::cos(u), (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)});
-        }
-    auto id = [&](int i, int j) { return static_cast<std::int32_t>((i % nu) * nv + (j % nv)); };
-    for (int i = 0; i < nu; ++i)
-        for (int j = 0; j < nv; ++j) {
-            s.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            s.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    return s;
-}
+/// Spheres and tori come from tests/surface_cases.h (cases::icosphere, cases::torus: outward).
+using Surface = cases::TriangleArrays;
 
 /// The unit cube [0, 1]^3, each face an n x n grid of quads split in two, outward oriented. Each
 /// face has its own vertices (the edges are geometrically, not topologically, shared).
@@ -125,6 +69,11 @@ Surface merged(const Surface& a, const Surface& b) {
 
 Surface scaled(Surface s, double factor) {
     for (Vec3& p : s.points) p *= factor;
+    return s;
+}
+
+Surface translated(Surface s, Vec3 offset) {
+    for (Vec3& p : s.points) p = offset + p;
     return s;
 }
 
@@ -212,7 +161,7 @@ TEST(WindingNumberSolidAngle, MatchesLHuilierOnRandomTriangles) {
 // --- exact() against analytic values -----------------------------------------------------------------
 
 TEST(WindingNumberExact, SphereIsOneInsideZeroOutsideAndMatchesLHuilier) {
-    const Surface s = icosphere(3);
+    const Surface s = cases::icosphere(3, 1.0);
     ASSERT_GT(signed_volume6(s), 0.0);
     const WindingNumber w = make(s);
     EXPECT_EQ(w.triangle_count(), s.triangles.size());
@@ -238,7 +187,7 @@ TEST(WindingNumberExact, HalfOnTheFaceOfACube) {
 // --- Classification against the analytic shapes ------------------------------------------------------
 
 TEST(WindingNumber, SphereInsideOutside) {
-    const Surface s = icosphere(4);  // inscribed: every point within 0.999 of the centre is inside
+    const Surface s = cases::icosphere(4, 1.0);  // inscribed: every point within 0.999 of the centre is inside
     const WindingNumber w = make(s);
     int inside = 0, outside = 0;
     for (const Vec3& p : random_points(4000, {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5})) {
@@ -258,7 +207,7 @@ TEST(WindingNumber, SphereInsideOutside) {
 
 TEST(WindingNumber, TorusInsideOutside) {
     const double major = 1.0, minor = 0.4;
-    const Surface s = torus(major, minor, 96, 48);
+    const Surface s = cases::torus(major, minor, 96, 48);
     ASSERT_GT(signed_volume6(s), 0.0);
     const WindingNumber w = make(s);
     int inside = 0, outside = 0;
@@ -290,7 +239,7 @@ TEST(WindingNumber, CubeInsideOutside) {
 }
 
 TEST(WindingNumber, InsideOutSphereIsMinusOne) {
-    const Surface s = flipped(icosphere(3));
+    const Surface s = flipped(cases::icosphere(3, 1.0));
     ASSERT_LT(signed_volume6(s), 0.0);
     const WindingNumber w = make(s);
     EXPECT_NEAR(w.at({0.1, 0.2, 0.3}), -1.0, tolerance);
@@ -299,7 +248,8 @@ TEST(WindingNumber, InsideOutSphereIsMinusOne) {
 }
 
 TEST(WindingNumber, OverlappingSpheresCountTwice) {
-    const WindingNumber w = make(merged(icosphere(4, 1.0, {-0.5, 0, 0}), icosphere(4, 1.0, {0.5, 0, 0})));
+    const WindingNumber w =
+        make(merged(translated(cases::icosphere(4, 1.0), {-0.5, 0, 0}), translated(cases::icosphere(4, 1.0), {0.5, 0, 0})));
     int both = 0;
     for (const Vec3& p : random_points(3000, {-2, -1.5, -1.5}, {2, 1.5, 1.5})) {
         const double left = length(p - Vec3{-0.5, 0, 0}), right = length(p - Vec3{0.5, 0, 0});
@@ -312,7 +262,7 @@ TEST(WindingNumber, OverlappingSpheresCountTwice) {
 }
 
 TEST(WindingNumber, SoupWithoutSharedVerticesDuplicatesAndCancellingPairs) {
-    const Surface sphere = icosphere(4);
+    const Surface sphere = cases::icosphere(4, 1.0);
     std::mt19937_64 rng(3);
     auto soup_of = [&](const Surface& s, int copies, std::size_t cancelling_pairs) {
         Surface soup;
@@ -342,7 +292,7 @@ TEST(WindingNumber, SoupWithoutSharedVerticesDuplicatesAndCancellingPairs) {
 }
 
 TEST(WindingNumber, HoleGivesTheSolidAngleOfWhatIsLeft) {
-    Surface s = icosphere(3);
+    Surface s = cases::icosphere(3, 1.0);
     Surface removed{s.points, {}};
     Triangles kept;
     for (const auto& t : s.triangles) {
@@ -385,10 +335,10 @@ struct NamedSurface {
 };
 
 std::vector<NamedSurface> test_surfaces() {
-    Surface holed = icosphere(4);
+    Surface holed = cases::icosphere(4, 1.0);
     std::erase_if(holed.triangles, [&](const auto& t) { return holed.points[static_cast<std::size_t>(t[0])].x > 0.8; });
-    return {{"sphere", icosphere(4), {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5}},
-            {"torus", torus(1.0, 0.4, 96, 48), {-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}},
+    return {{"sphere", cases::icosphere(4, 1.0), {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5}},
+            {"torus", cases::torus(1.0, 0.4, 96, 48), {-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6}},
             {"cube", cube(24), {-0.3, -0.3, -0.3}, {1.3, 1.3, 1.3}},
             {"holed sphere", holed, {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5}}};
 }
@@ -417,7 +367,7 @@ TEST(WindingNumber, FastMatchesExactAndImprovesWithAccuracy) {
 }
 
 TEST(WindingNumber, HigherOrdersAreMoreAccurate) {
-    const Surface s = icosphere(4);
+    const Surface s = cases::icosphere(4, 1.0);
     const auto points = random_points(2000, {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5});
     std::vector<double> exact;
     const WindingNumber reference = make(s);
@@ -435,7 +385,7 @@ TEST(WindingNumber, HigherOrdersAreMoreAccurate) {
 }
 
 TEST(WindingNumber, InfiniteAccuracyIsExact) {
-    const Surface s = torus(1.0, 0.4, 32, 16);
+    const Surface s = cases::torus(1.0, 0.4, 32, 16);
     WindingNumberOptions options;
     options.accuracy = std::numeric_limits<double>::infinity();
     const WindingNumber w = make(s, options);
@@ -443,7 +393,7 @@ TEST(WindingNumber, InfiniteAccuracyIsExact) {
 }
 
 TEST(WindingNumber, AnyLeafSize) {
-    const Surface s = icosphere(3);
+    const Surface s = cases::icosphere(3, 1.0);
     const auto points = random_points(500, {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5});
     for (int leaf_size : {1, 2, 3, 64, 100000}) {
         WindingNumberOptions options;
@@ -453,7 +403,7 @@ TEST(WindingNumber, AnyLeafSize) {
 }
 
 TEST(WindingNumber, ScaleInvariant) {
-    const Surface s = icosphere(4);
+    const Surface s = cases::icosphere(4, 1.0);
     const WindingNumber unit = make(s);
     const auto points = random_points(1000, {-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5});
     for (double factor : {1e3, 1e-3}) {
@@ -479,7 +429,7 @@ TEST(WindingNumber, ScaleInvariant) {
 }
 
 TEST(WindingNumber, FarAwayIsZero) {
-    const WindingNumber w = make(icosphere(3));
+    const WindingNumber w = make(cases::icosphere(3, 1.0));
     EXPECT_NEAR(w.at({1e6, -2e6, 3e6}), 0.0, 1e-12);
     EXPECT_NEAR(w.at({0, 0, 1e300}), 0.0, 1e-12);
 }
@@ -487,7 +437,7 @@ TEST(WindingNumber, FarAwayIsZero) {
 // --- Batches ---------------------------------------------------------------------------------------
 
 TEST(WindingNumber, ParallelBatchEqualsSerialCalls) {
-    const WindingNumber w = make(torus(1.0, 0.4, 64, 32));
+    const WindingNumber w = make(cases::torus(1.0, 0.4, 64, 32));
     const auto points = random_points(20000, {-1.6, -1.6, -0.6}, {1.6, 1.6, 0.6});
     std::vector<double> serial;
     for (const Vec3& p : points) serial.push_back(w.at(p));
@@ -541,7 +491,7 @@ TEST(WindingNumber, EmptyAndDegenerateInputIsZero) {
 }
 
 TEST(WindingNumber, DegenerateTrianglesDoNotChangeASphere) {
-    Surface s = icosphere(3);
+    Surface s = cases::icosphere(3, 1.0);
     const WindingNumber clean = make(s);
     const auto n = static_cast<std::int32_t>(s.points.size());
     s.points.push_back({0.2, 0.0, 0.0});  // collinear with the centre-ish points below
@@ -557,7 +507,7 @@ TEST(WindingNumber, DegenerateTrianglesDoNotChangeASphere) {
 }
 
 TEST(WindingNumber, MovedToObjectAnswers) {
-    WindingNumber w = make(icosphere(2));
+    WindingNumber w = make(cases::icosphere(2, 1.0));
     WindingNumber moved = std::move(w);
     EXPECT_NEAR(moved.at({0, 0, 0}), 1.0, tolerance);
     w = make(cube(2));
