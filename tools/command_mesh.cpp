@@ -115,7 +115,7 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
 void register_mesh(CLI::App& app) {
     struct Options {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
-        double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0;
+        double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0, tether_radius = 0.0, cover = 10.0, cover_tolerance = 0.2;
         bool pin = false, hold_surface = false;
         std::size_t cells = 30000;
         int iterations = 60, threads = 0, untangle_rounds = 15, polish = 50;
@@ -160,6 +160,17 @@ void register_mesh(CLI::App& app) {
     command->add_option("--tether", options->tether,
                         "Weight of springs holding the surface nodes near where they were placed (0: they slide freely)")
         ->check(CLI::NonNegativeNumber);
+    command->add_option("--tether-radius", options->tether_radius, "How far (in cells) a surface node slides before its tether pulls")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--cover", options->cover,
+                        "Weight of the terms that keep the mesh covering every part of the surface while its nodes slide (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--cover-tolerance", options->cover_tolerance,
+                        "How far (in cells) the mesh may leave the surface's tangent plane at a point before the coverage terms pull")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
     command->add_flag("--hold-surface-nodes", options->hold_surface,
@@ -196,6 +207,9 @@ void register_mesh(CLI::App& app) {
         so.check_self_intersections = !options->no_self_intersection;
         so.correct_volume = !options->no_volume_correction;
         so.tether = options->tether;
+        so.tether_free_radius = options->tether_radius;
+        so.cover = options->cover;
+        so.cover_tolerance = options->cover_tolerance;
         so.pin_uncovered = options->pin;
         so.slide = !options->hold_surface;
         so.threads = options->threads;

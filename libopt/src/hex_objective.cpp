@@ -90,12 +90,28 @@ const double* HexObjective::target_inverse(std::size_t cell_index) const {
     return target_inverse_.empty() ? nullptr : target_inverse_[cell_index].data();
 }
 
-void HexObjective::set_anchors(const std::vector<Vec3>& anchors, double weight) {
+void HexObjective::set_anchors(const std::vector<Vec3>& anchors, double weight, double free_radius) {
     anchors_.clear();
     anchor_weight_ = weight;
+    anchor_free_radius_ = std::max(free_radius, 0.0);
     if (weight <= 0.0) return;
     for (std::size_t i = 0; i < anchors.size() && i < movable_.size(); ++i)
         if (std::isfinite(anchors[i].x)) anchors_.emplace_back(i, anchors[i] / length_scale_);
+}
+
+void HexObjective::set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance) {
+    ties_.clear();
+    tie_tolerance_ = std::max(tolerance, 0.0);
+    if (!(weight > 0.0)) return;
+    const double area_unit = length_scale_ * length_scale_;
+    for (PlaneTie& t : ties) {
+        bool movable = false;
+        for (std::int32_t s : t.slots) movable = movable || variable_of_[static_cast<std::size_t>(s)] >= 0;
+        if (!movable) continue;
+        t.point = t.point / length_scale_;
+        t.area = weight * t.area / area_unit;
+        ties_.push_back(t);
+    }
 }
 
 double HexObjective::evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats) const {
@@ -208,14 +224,39 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         if (gradient && b > 0)
             for (std::size_t i = 0; i < n; ++i) gradient[i] += a.gradient[i];
     }
-    // The springs: weight |x - a|^2 each (variables are in units of the length scale).
+    // The springs: weight (|x - a| - r)^2 each beyond the free radius r, nothing within it
+    // (variables are in units of the length scale). The gradient is continuous at |x - a| = r.
     for (const auto& [i, a] : anchors_) {
         const Vec3 d = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} - a;
-        sum += anchor_weight_ * squared_length(d);
+        const double distance = length(d);
+        const double excess = distance - anchor_free_radius_;
+        if (!(excess > 0.0)) continue;
+        sum += anchor_weight_ * excess * excess;
         if (gradient) {
-            gradient[3 * i] += 2.0 * anchor_weight_ * d.x;
-            gradient[3 * i + 1] += 2.0 * anchor_weight_ * d.y;
-            gradient[3 * i + 2] += 2.0 * anchor_weight_ * d.z;
+            const double g = 2.0 * anchor_weight_ * excess / distance;
+            gradient[3 * i] += g * d.x;
+            gradient[3 * i + 1] += g * d.y;
+            gradient[3 * i + 2] += g * d.z;
+        }
+    }
+    // The coverage ties: weight (|n . (p - s)| - tolerance)^2 beyond the tolerance, p the tied point
+    // of a quad's triangle (its vertices variables or constants).
+    for (const PlaneTie& t : ties_) {
+        Vec3 p{};
+        for (std::size_t k = 0; k < 3; ++k) p = p + positions_[static_cast<std::size_t>(t.slots[k])] * (t.weights[k] * inv_scale);
+        const double distance = dot(t.normal, p - t.point);
+        const double excess = std::abs(distance) - tie_tolerance_;
+        if (!(excess > 0.0)) continue;
+        sum += t.area * excess * excess;
+        if (!gradient) continue;
+        const double g = 2.0 * t.area * excess * (distance > 0.0 ? 1.0 : -1.0);
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::int32_t var = variable_of_[static_cast<std::size_t>(t.slots[k])];
+            if (var < 0) continue;
+            const double gk = g * t.weights[k];
+            gradient[3 * var] += gk * t.normal.x;
+            gradient[3 * var + 1] += gk * t.normal.y;
+            gradient[3 * var + 2] += gk * t.normal.z;
         }
     }
     const double norm = term_count() > 0 ? 1.0 / static_cast<double>(term_count()) : 0.0;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hex_terms.h"
+#include "surface_coverage.h"
 #include "hexsheet/hex/mesh.h"
 #include "hexsheet/opt/vertex_constraints.h"
 
@@ -62,10 +63,17 @@ public:
     double evaluate(const double* x, double* gradient, const TermSettings& settings, EvaluationStats* stats = nullptr) const;
 
     /// Springs that hold vertices near anchors: `anchors[i]` (world coordinates; NaN: none) for
-    /// movable vertex i, each adding weight |x - a|^2 / length_scale^2 to the objective as if it
-    /// were one more term. Sliding surface vertices use them so whole regions cannot drift along the
-    /// surface. Empty or weight 0: none.
-    void set_anchors(const std::vector<Vec3>& anchors, double weight);
+    /// movable vertex i, each adding weight (|x - a| / length_scale - free_radius)^2 to the
+    /// objective as if it were one more term once the vertex is farther than free_radius length
+    /// scales from its anchor (nothing within). Sliding surface vertices use them so whole regions
+    /// cannot drift along the surface. Empty or weight 0: none.
+    void set_anchors(const std::vector<Vec3>& anchors, double weight, double free_radius = 0.0);
+    /// Coverage ties (see VertexConstraints::cover_surface): each adds
+    /// weight * area / length_scale^2 * (|n . (p - s)| / length_scale - tolerance)^2 once the tied
+    /// point p is farther than `tolerance` length scales from the sample's tangent plane. Ties
+    /// without a movable vertex are dropped.
+    void set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance);
+    std::size_t plane_tie_count() const { return ties_.size(); }
 
     /// The 8 vertex slots of one cell of the objective: used by the trust-region solver to build
     /// residual blocks.
@@ -98,6 +106,9 @@ private:
     int threads_ = 0;
     std::vector<std::pair<std::size_t, Vec3>> anchors_;  // (movable index, anchor in variable units)
     double anchor_weight_ = 0.0;
+    double anchor_free_radius_ = 0.0;  // in length scales
+    std::vector<PlaneTie> ties_;         // points in variable units, area as the tie's weight
+    double tie_tolerance_ = 0.0;         // in length scales
     // A task arena of the requested size, built once, and one accumulator per block of cells
     // (its gradient buffer allocated by the first evaluation with a gradient, then reused).
     std::unique_ptr<tbb::task_arena> arena_;

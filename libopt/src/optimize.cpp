@@ -143,7 +143,9 @@ public:
         objective_ = &objective;
         // The tether's springs hold in every phase (untangling included: that is where whole regions
         // drift along the surface).
-        if (constraints_.tether_weight() > 0.0) objective.set_anchors(tether_anchors(objective), constraints_.tether_weight());
+        if (constraints_.tether_weight() > 0.0) objective.set_anchors(tether_anchors(objective), constraints_.tether_weight(), constraints_.tether_free_radius());
+        // So do the coverage ties (made afresh before each solve: see tie_coverage).
+        tie_coverage(objective, objective.variables());
 
         State input = snapshot(objective.variables());
         input_ = input;
@@ -262,11 +264,12 @@ private:
     /// function or parameter tolerance) while the objective still falls, until the iterations run
     /// out or a whole restart gains less than 1000 x the function tolerance. A line-search failure
     /// ends the phase ("no progress").
-    SolveOutcome solve_with_restarts(const HexObjective& objective, std::vector<double>& x, const std::string& phase, const TermSettings& terms,
+    SolveOutcome solve_with_restarts(HexObjective& objective, std::vector<double>& x, const std::string& phase, const TermSettings& terms,
                                      int max_iterations) {
         SolveOutcome total;
         int left = max_iterations;
         for (int restart = 0; left > 0 && restart < 4; ++restart) {
+            tie_coverage(objective, x);
             SolveSettings s = settings(phase, terms, left);
             s.function_tolerance = options_.function_tolerance;
             const SolveOutcome o = solve(objective, x, s);
@@ -288,6 +291,17 @@ private:
         if (!options_.progress) return;
         std::fprintf(stderr, "  %s: min scaled Jacobian %.4f -> %.4f, mean %.4f -> %.4f, %s\n", phase, from.min_scaled_jacobian, to.min_scaled_jacobian,
                      from.mean_scaled_jacobian, to.mean_scaled_jacobian, kept ? "kept" : "discarded");
+    }
+
+    /// Ties every sample of the surface to the closest point of the coverage quads at x (reaching
+    /// three edge lengths), so that each solve pulls back what the sliding let go of since the last:
+    /// a tip receding from its sample keeps the tie (its tangent plane there faces the receding
+    /// quad), a quad sliding along a flat or gently curved part is tied to new samples near it.
+    void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
+        if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !all_finite(x)) return;
+        objective.write_back(x, mesh_);
+        objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, 3.0 * objective.length_scale(), options_.threads),
+                                 constraints_.coverage_weight(), constraints_.coverage_tolerance());
     }
 
     /// The tether anchors of the objective's movable vertices (NaN for those not on the surface).
@@ -405,7 +419,7 @@ private:
 
     /// Garanzha et al.'s schedule: solve with eps, then shrink eps by how much the energy fell,
     /// until every term determinant is positive. Returns the termination words.
-    std::string untangle_phase(const HexObjective& objective, std::vector<double>& x, TermKind shape_kind, double& eps) {
+    std::string untangle_phase(HexObjective& objective, std::vector<double>& x, TermKind shape_kind, double& eps) {
         // The scaled-Jacobian term ignores edge lengths, so it cannot stop edges collapsing while
         // eps is large: untangle with the mean ratio then.
         if (shape_kind == TermKind::inverse_scaled_jacobian) shape_kind = TermKind::mean_ratio;
@@ -418,6 +432,7 @@ private:
         std::string termination = "iteration limit";
         for (int round = 0; round < options_.max_untangle_rounds; ++round) {
             if (out_of_time()) return "time limit";
+            tie_coverage(objective, x);
             const TermSettings terms{kind, eps, beta};
             const double before = objective.evaluate(x.data(), nullptr, terms);
             SolveSettings s = settings("untangle", terms, knupp ? 200 : 50);

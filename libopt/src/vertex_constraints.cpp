@@ -131,14 +131,29 @@ void VertexConstraints::set_role(Vertex v, VertexRole r, std::span<const std::ar
     }
 }
 
-void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double weight) {
+void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double weight, double free_radius) {
     if (!(weight >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the weight must be >= 0");
+    if (!(free_radius >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the free radius must be >= 0");
     if (mesh.vertex_slots() != roles_.size())
         throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the mesh has " + std::to_string(mesh.vertex_slots()) +
                                     " vertex slots, the constraints " + std::to_string(roles_.size()));
     tether_weight_ = weight;
+    tether_free_radius_ = free_radius;
     anchors_.assign(roles_.size(), Vec3{});
     for (Vertex v : mesh.vertices()) anchors_[slot(v)] = mesh.position(v);
+}
+
+void VertexConstraints::cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance) {
+    if (!(weight >= 0.0)) throw std::invalid_argument("VertexConstraints::cover_surface: the weight must be >= 0");
+    if (!(tolerance >= 0.0)) throw std::invalid_argument("VertexConstraints::cover_surface: the tolerance must be >= 0");
+    if (!surface_) throw std::invalid_argument("VertexConstraints::cover_surface: the constraints have no surface");
+    for (const auto& q : quads)
+        for (Vertex v : q)
+            if (!mesh.is_live(v) || slot(v) >= live_.size() || !live_[slot(v)])
+                throw std::invalid_argument("VertexConstraints::cover_surface: quad vertex " + std::to_string(v.idx()) + " is not live");
+    coverage_quads_ = std::move(quads);
+    coverage_weight_ = weight;
+    coverage_tolerance_ = tolerance;
 }
 
 Result<VertexConstraints> make_constraints(const HexMesh& mesh, const ConstraintOptions& options) {

@@ -374,7 +374,14 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                     constraints->set_role(v, VertexRole::fixed);
                     held[static_cast<std::size_t>(v.idx())] = 1;
                 }
-        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether);
+        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether, options.tether_free_radius);
+        if (options.cover > 0.0) {
+            const HexSetBoundary quads = hex_set_boundary(mesh, cells_where_material(mesh, 1));
+            std::vector<std::array<Vertex, 4>> faces;
+            faces.reserve(quads.quads.size());
+            for (HalfFace h : quads.quads) faces.push_back(mesh.halfface_vertices(h));
+            constraints->cover_surface(mesh, std::move(faces), options.cover, options.cover_tolerance);
+        }
         OptimizeOptions optimizer = options.optimizer;
         // A fresh placement untangles in a few rounds or not at all with the nodes on the surface
         // (where a thin part puts both sides within a cell): the release below handles the rest.
@@ -468,6 +475,16 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             add(*summary);
             say("optimize: sliding around the poor hexes: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
             if (Status s = release(); !s) return s.error();
+        }
+        if (report.released_nodes > 0 && summary->still_inverted.empty()) {
+            // The release's runs are local: the shape phase and the polish over the whole mesh,
+            // which the first run skipped while hexes were inverted, come now.
+            OptimizeOptions whole = optimizer;
+            whole.time_limit_seconds = remaining();
+            summary = optimize(mesh, *constraints, whole);
+            if (!summary) return summary.error();
+            add(*summary);
+            say("optimize: the whole mesh again: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
         }
         if (report.released_nodes > 0)
             report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");

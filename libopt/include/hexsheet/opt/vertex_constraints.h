@@ -71,15 +71,34 @@ public:
     /// std::invalid_argument for a vertex that was not live when the constraints were made, a
     /// curve role without segments, or a surface role when surface() is nullptr.
     void set_role(Vertex v, VertexRole r, std::span<const std::array<Vec3, 2>> curve_segments = {});
-    /// Tethers every surface vertex to where it is now by a spring: the L-BFGS optimiser adds
-    /// weight |x - anchor|^2 / h^2 per surface vertex to its objective (h the mean edge length; a
-    /// term of the mean counts 1), so sliding improves shapes without letting whole regions drift
-    /// along the surface, off tips and thin protrusions. 0 removes the tether. The trust-region
-    /// solver ignores it. Throws std::invalid_argument for a negative weight or a mesh of another
-    /// size.
-    void tether_surface_vertices(const HexMesh& mesh, double weight);
-    /// The tether: its weight (0: none) and a vertex's anchor.
+    /// Tethers every surface vertex to where it is now by a spring that starts to pull once the
+    /// vertex has moved more than `free_radius` h from there: the L-BFGS optimiser adds
+    /// weight (|x - anchor| / h - free_radius)^2 per such vertex to its objective (h the mean edge
+    /// length; a term of the mean counts 1), so sliding improves shapes without letting whole
+    /// regions drift along the surface, off tips and thin protrusions. Weight 0 removes the
+    /// tether; free_radius 0 makes it an ordinary spring. The trust-region solver ignores it.
+    /// Throws std::invalid_argument for a negative weight or radius or a mesh of another size.
+    void tether_surface_vertices(const HexMesh& mesh, double weight, double free_radius = 0.0);
+    /// The tether: its weight (0: none), free radius (in mean edge lengths) and a vertex's anchor.
     double tether_weight() const { return tether_weight_; }
+    double tether_free_radius() const { return tether_free_radius_; }
+
+    /// Keeps `quads` covering the surface while sliding: the faces of the mesh that stand for the
+    /// surface (its boundary, or the interface of two materials), oriented with their right-hand
+    /// normal pointing out of the solid. When the L-BFGS optimiser starts, every sample of the
+    /// surface (its vertices and triangle centres) is tied to the closest point of these quads that
+    /// faces it, and a term weight * (a / h^2) * (|n . (p - s)| / h - tolerance)^2 joins the
+    /// objective once that point p leaves the sample's tangent plane by more than `tolerance` h
+    /// (s the sample, n the surface normal there, a its share of the surface's area, h the mean edge
+    /// length). Sliding along flat parts costs nothing; sliding off a tip, an ear or the crest of a
+    /// thin part — what a closest-point projection lets drift — does. The ties are made afresh at
+    /// each start from the positions then. Weight 0 turns it off. The trust-region solver ignores
+    /// it. Throws std::invalid_argument for a negative weight or tolerance, a quad vertex that is
+    /// not live, or no surface.
+    void cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance);
+    const std::vector<std::array<Vertex, 4>>& coverage_quads() const { return coverage_quads_; }
+    double coverage_weight() const { return coverage_weight_; }
+    double coverage_tolerance() const { return coverage_tolerance_; }
     const Vec3& anchor(Vertex v) const { return anchors_[static_cast<std::size_t>(v.idx())]; }
 
 private:
@@ -96,6 +115,10 @@ private:
     std::vector<Vec3> fixed_positions_;          // slot -> position when the constraints were made
     std::vector<Vec3> anchors_;                  // slot -> tether point of a surface vertex
     double tether_weight_ = 0.0;
+    double tether_free_radius_ = 0.0;
+    std::vector<std::array<Vertex, 4>> coverage_quads_;
+    double coverage_weight_ = 0.0;
+    double coverage_tolerance_ = 0.0;
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;

@@ -57,6 +57,13 @@ struct SurfaceToHexOptions {
     /// VertexConstraints::tether_surface_vertices): free sliding lets whole regions drift off ears
     /// and tips. 0: none.
     double tether = 0.0;
+    /// How far (in cells) a surface node slides before its tether starts to pull.
+    double tether_free_radius = 0.0;
+    /// Weight of the coverage terms that keep the mesh's surface quads on every part of the
+    /// surface while the nodes slide (VertexConstraints::cover_surface; 0: none), and how far (in
+    /// cells) a quad may leave a sample's tangent plane before they pull.
+    double cover = 10.0;
+    double cover_tolerance = 0.2;
     /// Let the surface nodes slide on the surface while optimising (off: they stay where the
     /// placement put them, except around hexes that stay inverted).
     bool slide = true;

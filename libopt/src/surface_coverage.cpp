@@ -1,0 +1,93 @@
+#include "surface_coverage.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <memory>
+
+namespace hexsheet::opt_detail {
+namespace {
+
+// Barycentric weights of p (a point of triangle abc, or near it) in abc, clamped to the triangle.
+std::array<double, 3> barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 e0 = b - a, e1 = c - a, d = p - a;
+    const double d00 = dot(e0, e0), d01 = dot(e0, e1), d11 = dot(e1, e1), d20 = dot(d, e0), d21 = dot(d, e1);
+    const double den = d00 * d11 - d01 * d01;
+    if (!(std::abs(den) > 0.0)) return {1.0, 0.0, 0.0};
+    double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
+    v = std::clamp(v, 0.0, 1.0);
+    w = std::clamp(w, 0.0, 1.0 - v);
+    return {1.0 - v - w, v, w};
+}
+
+}  // namespace
+
+std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads) {
+    const auto& quads = constraints.coverage_quads();
+    const TriangleSurface* surface = constraints.surface();
+    if (quads.empty() || !surface || constraints.coverage_weight() <= 0.0) return {};
+
+    // The quads as triangles over the mesh's vertex slots.
+    std::vector<Vec3> points(mesh.vertex_slots());
+    for (Vertex v : mesh.vertices()) points[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    triangles.reserve(2 * quads.size());
+    for (const auto& q : quads) {
+        triangles.push_back({q[0].idx(), q[1].idx(), q[2].idx()});
+        triangles.push_back({q[0].idx(), q[2].idx(), q[3].idx()});
+    }
+    auto faces = TriangleSurface::from_triangles(points, triangles);
+    if (!faces) return {};
+
+    // The samples: the surface's vertices and triangle centres, with normals and area shares.
+    const auto sp = surface->points();
+    const auto st = surface->triangles();
+    std::vector<Vec3> vertex_normal(sp.size()), sample_point, sample_normal;
+    std::vector<double> vertex_area(sp.size(), 0.0), sample_area;
+    sample_point.reserve(sp.size() + st.size());
+    for (const auto& t : st) {
+        const Vec3 n = cross(sp[t[1]] - sp[t[0]], sp[t[2]] - sp[t[0]]);  // twice the area
+        const double area = 0.5 * length(n);
+        if (!(area > 0.0)) continue;
+        for (std::int32_t k : t) {
+            vertex_normal[static_cast<std::size_t>(k)] = vertex_normal[static_cast<std::size_t>(k)] + n;
+            vertex_area[static_cast<std::size_t>(k)] += area / 6.0;
+        }
+        sample_point.push_back((sp[t[0]] + sp[t[1]] + sp[t[2]]) / 3.0);
+        sample_normal.push_back(n / (2.0 * area));
+        sample_area.push_back(0.5 * area);
+    }
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+        const double len = length(vertex_normal[i]);
+        if (!(vertex_area[i] > 0.0) || !(len > 0.0)) continue;
+        sample_point.push_back(sp[i]);
+        sample_normal.push_back(vertex_normal[i] / len);
+        sample_area.push_back(vertex_area[i]);
+    }
+
+    std::unique_ptr<tbb::global_control> limit;
+    if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    std::vector<PlaneTie> ties(sample_point.size());
+    std::vector<std::uint8_t> keep(sample_point.size(), 0);
+    tbb::parallel_for(std::size_t{0}, sample_point.size(), [&](std::size_t i) {
+        const SurfacePoint q = faces->closest(sample_point[i]);
+        if (q.triangle < 0 || !(q.distance <= reach) || !(dot(q.normal, sample_normal[i]) > 0.0)) return;
+        const auto& t = triangles[static_cast<std::size_t>(q.triangle)];
+        PlaneTie& tie = ties[i];
+        tie.slots = t;
+        tie.weights = barycentric(q.point, points[static_cast<std::size_t>(t[0])], points[static_cast<std::size_t>(t[1])],
+                                  points[static_cast<std::size_t>(t[2])]);
+        tie.point = sample_point[i];
+        tie.normal = sample_normal[i];
+        tie.area = sample_area[i];
+        keep[i] = 1;
+    });
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ties.size(); ++i)
+        if (keep[i]) ties[n++] = ties[i];
+    ties.resize(n);
+    return ties;
+}
+
+}  // namespace hexsheet::opt_detail

@@ -1,0 +1,32 @@
+// The ties that keep a mesh's surface quads covering the triangle surface they slide on (see
+// VertexConstraints::cover_surface): one per sample of the surface, to the closest point of the
+// quads that faces it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "hexsheet/hex/mesh.h"
+#include "hexsheet/opt/vertex_constraints.h"
+
+namespace hexsheet::opt_detail {
+
+/// A sample s of the surface with normal n, tied to the point sum_k weights[k] x(slots[k]) of a
+/// quad's triangle.
+struct PlaneTie {
+    std::array<std::int32_t, 3> slots{};
+    std::array<double, 3> weights{};
+    Vec3 point;   ///< the sample
+    Vec3 normal;  ///< the surface's unit normal at the sample
+    double area = 0.0;  ///< the sample's share of the surface's area
+};
+
+/// The ties of constraints.coverage_quads() at the mesh's current positions: every vertex of the
+/// surface (a third of its triangles' area, halved) and every triangle centre (half its area) is
+/// tied to its closest point on the quads, if that point lies within `reach` and on a triangle
+/// whose normal faces the sample's (a sample on one side of a thin part is not tied to the other
+/// side). Empty when there are no coverage quads.
+std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads);
+
+}  // namespace hexsheet::opt_detail

@@ -1,0 +1,150 @@
+// The coverage ties (VertexConstraints::cover_surface, libopt/src/surface_coverage.h): samples of
+// the surface tied to the closest point of the mesh's surface quads, pulling once that point leaves
+// the sample's tangent plane by more than the tolerance; and the tether's free radius. What they do
+// to the pipeline is measured in docs/benchmarks.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hex_objective.h"
+#include "hexsheet/hex/grid.h"
+#include "hexsheet/opt/vertex_constraints.h"
+#include "surface_coverage.h"
+
+namespace hexsheet {
+namespace {
+
+// The plate z = top over [0, 2]^2, two triangles wound counter-clockwise seen from above (normal
+// +z), or clockwise (normal -z).
+TriangleSurface plate(double top, bool upward = true) {
+    std::vector<Vec3> p{{0, 0, top}, {2, 0, top}, {2, 2, top}, {0, 2, top}};
+    std::vector<std::array<std::int32_t, 3>> t = upward ? std::vector<std::array<std::int32_t, 3>>{{0, 1, 2}, {0, 2, 3}}
+                                                        : std::vector<std::array<std::int32_t, 3>>{{0, 2, 1}, {0, 3, 2}};
+    auto s = TriangleSurface::from_triangles(std::move(p), std::move(t));
+    EXPECT_TRUE(static_cast<bool>(s));
+    return std::move(*s);
+}
+
+// The outward top quads of a grid (z = its top), and the grid's vertices on that face.
+std::vector<std::array<Vertex, 4>> top_quads(const HexMesh& mesh, double top) {
+    std::vector<std::array<Vertex, 4>> quads;
+    for (Face f : mesh.faces()) {
+        if (!mesh.is_boundary(f)) continue;
+        const auto q = mesh.halfface_vertices(mesh.boundary_halfface(f));
+        bool on_top = true;
+        for (Vertex v : q) on_top = on_top && std::abs(mesh.position(v).z - top) < 1e-12;
+        if (on_top) quads.push_back(q);
+    }
+    return quads;
+}
+
+double objective_at(const opt_detail::HexObjective& objective, const std::vector<double>& x) {
+    return objective.evaluate(x.data(), nullptr, opt_detail::TermSettings{});
+}
+
+TEST(Tether, FreeRadiusLetsAVertexMoveThatFarForNothing) {
+    const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
+    std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
+    opt_detail::HexObjective objective(mesh, std::vector<Cell>(mesh.cells().begin(), mesh.cells().end()), movable, {}, 1);
+    const std::vector<double> x = objective.variables();
+    std::vector<Vec3> anchors(movable.size(), Vec3{std::nan(""), 0, 0});
+    anchors[0] = mesh.position(movable[0]) + Vec3{0.5, 0, 0};  // 0.5 away
+    anchors[3] = mesh.position(movable[3]) + Vec3{0, 0.2, 0};  // within the radius
+    objective.set_anchors(anchors, 2.0, 0.3);
+    // Only the first spring pulls: 2 x (0.5 - 0.3)^2 over 72 terms.
+    EXPECT_NEAR(objective_at(objective, x), 1.0 + 2.0 * 0.04 / 72.0, 1e-12);
+    std::vector<double> g(x.size());
+    objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
+    for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{9}, std::size_t{10}}) {
+        std::vector<double> plus = x, minus = x;
+        plus[k] += 1e-6;
+        minus[k] -= 1e-6;
+        EXPECT_NEAR(g[k], (objective_at(objective, plus) - objective_at(objective, minus)) / 2e-6, 1e-6) << "variable " << k;
+    }
+    auto c = make_constraints(mesh, ConstraintOptions{});
+    ASSERT_TRUE(static_cast<bool>(c));
+    EXPECT_THROW(c->tether_surface_vertices(mesh, 1.0, -0.1), std::invalid_argument);
+    c->tether_surface_vertices(mesh, 1.0, 0.5);
+    EXPECT_EQ(c->tether_free_radius(), 0.5);
+}
+
+TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
+    // Unit cubes in [0, 2]^3 under the plate z = 2.5: every sample is 0.5 above the top quads.
+    const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
+    const TriangleSurface surface = plate(2.5);
+    ConstraintOptions sliding;
+    sliding.boundary = BoundaryMode::surface;
+    sliding.surface = &surface;
+    auto s = make_constraints(mesh, sliding);
+    ASSERT_TRUE(static_cast<bool>(s));
+    s->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
+    const auto ties = opt_detail::coverage_ties(mesh, *s, 3.0, 1);
+    // The plate's 4 vertices and 2 triangle centres.
+    ASSERT_EQ(ties.size(), 6u);
+    double area = 0.0;
+    for (const auto& t : ties) {
+        area += t.area;
+        double sum = 0.0;
+        for (double w : t.weights) sum += w;
+        EXPECT_NEAR(sum, 1.0, 1e-12);
+        EXPECT_NEAR(t.normal.z, 1.0, 1e-12);
+    }
+    EXPECT_NEAR(area, 4.0, 1e-12);  // the shares add up to the plate's area
+
+    std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
+    opt_detail::HexObjective objective(mesh, std::vector<Cell>(mesh.cells().begin(), mesh.cells().end()), movable, {}, 1);
+    const std::vector<double> x = objective.variables();
+    objective.set_plane_ties(ties, 3.0, 0.2);
+    EXPECT_EQ(objective.plane_tie_count(), 6u);
+    // weight x area x (0.5 - 0.2)^2 over 72 terms (edge length 1: the plate's area in cells is 4).
+    EXPECT_NEAR(objective_at(objective, x), 1.0 + 3.0 * 4.0 * 0.09 / 72.0, 1e-12);
+    std::vector<double> g(x.size());
+    objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        std::vector<double> plus = x, minus = x;
+        plus[k] += 1e-6;
+        minus[k] -= 1e-6;
+        EXPECT_NEAR(g[k], (objective_at(objective, plus) - objective_at(objective, minus)) / 2e-6, 1e-6) << "variable " << k;
+    }
+    // Sliding along the plane costs nothing: the top moved sideways by 0.4, the ties unchanged.
+    std::vector<double> slid = x;
+    for (std::size_t i = 0; i < movable.size(); ++i)
+        if (std::abs(mesh.position(movable[i]).z - 2.0) < 1e-12) slid[3 * i] += 0.4;
+    const double before = objective_at(objective, x);
+    objective.set_plane_ties({}, 3.0, 0.2);
+    const double shapes_slid = objective_at(objective, slid), shapes = objective_at(objective, x);
+    objective.set_plane_ties(ties, 3.0, 0.2);
+    EXPECT_NEAR(objective_at(objective, slid) - shapes_slid, before - shapes, 1e-12);
+    // Within the tolerance, nothing.
+    objective.set_plane_ties(ties, 3.0, 0.6);
+    EXPECT_NEAR(objective_at(objective, x), 1.0, 1e-12);
+}
+
+TEST(SurfaceCoverage, NoTieToQuadsFacingAwayOrOutOfReach) {
+    const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
+    const TriangleSurface downward = plate(2.5, false);
+    ConstraintOptions sliding;
+    sliding.boundary = BoundaryMode::surface;
+    sliding.surface = &downward;
+    auto s = make_constraints(mesh, sliding);
+    ASSERT_TRUE(static_cast<bool>(s));
+    s->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
+    EXPECT_TRUE(opt_detail::coverage_ties(mesh, *s, 3.0, 1).empty());  // the other side of a thin part
+    const TriangleSurface far = plate(6.0);
+    sliding.surface = &far;
+    auto t = make_constraints(mesh, sliding);
+    ASSERT_TRUE(static_cast<bool>(t));
+    t->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
+    EXPECT_TRUE(opt_detail::coverage_ties(mesh, *t, 3.0, 1).empty());
+    EXPECT_EQ(opt_detail::coverage_ties(mesh, *t, 5.0, 1).size(), 6u);
+    // Refusals.
+    EXPECT_THROW(t->cover_surface(mesh, top_quads(mesh, 2.0), -1.0, 0.2), std::invalid_argument);
+    EXPECT_THROW(t->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, -0.2), std::invalid_argument);
+    EXPECT_THROW(t->cover_surface(mesh, {{Vertex(0), Vertex(1), Vertex(2), Vertex(999)}}, 1.0, 0.2), std::invalid_argument);
+    auto none = make_constraints(mesh, ConstraintOptions{});
+    ASSERT_TRUE(static_cast<bool>(none));
+    EXPECT_THROW(none->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hexsheet
