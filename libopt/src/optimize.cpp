@@ -294,9 +294,10 @@ private:
     }
 
     /// Ties every sample of the surface to the closest point of the coverage quads at x (reaching
-    /// six edge lengths: a tip the placement left short by three cells is still reached), so that each solve pulls back what the sliding let go of since the last:
-    /// a tip receding from its sample keeps the tie (its tangent plane there faces the receding
-    /// quad), a quad sliding along a flat or gently curved part is tied to new samples near it.
+    /// six edge lengths: a tip the placement left short by three cells is still reached), so that
+    /// each solve pulls back what the sliding let go of since the last: a tip receding from its
+    /// sample keeps the tie (its tangent plane there faces the receding quad), a quad sliding along
+    /// a flat or gently curved part is tied to new samples near it.
     void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
         if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !all_finite(x)) return;
         objective.write_back(x, mesh_);
