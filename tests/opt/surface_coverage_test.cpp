@@ -42,6 +42,29 @@ double objective_at(const opt_detail::HexObjective& objective, const std::vector
     return objective.evaluate(x.data(), nullptr, opt_detail::TermSettings{});
 }
 
+// The gradient at x against central differences of the objective, for the given variables.
+void expect_gradient_matches(const opt_detail::HexObjective& objective, const std::vector<double>& x, const std::vector<std::size_t>& variables) {
+    std::vector<double> g(x.size());
+    objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
+    for (std::size_t k : variables) {
+        std::vector<double> plus = x, minus = x;
+        plus[k] += 1e-6;
+        minus[k] -= 1e-6;
+        EXPECT_NEAR(g[k], (objective_at(objective, plus) - objective_at(objective, minus)) / 2e-6, 1e-6) << "variable " << k;
+    }
+}
+
+// Constraints with every boundary vertex sliding on `surface`, covering the grid's top quads.
+VertexConstraints covering_top(const HexMesh& mesh, const TriangleSurface& surface) {
+    ConstraintOptions sliding;
+    sliding.boundary = BoundaryMode::surface;
+    sliding.surface = &surface;
+    auto c = make_constraints(mesh, sliding);
+    EXPECT_TRUE(static_cast<bool>(c));
+    c->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
+    return std::move(*c);
+}
+
 TEST(Tether, FreeRadiusLetsAVertexMoveThatFarForNothing) {
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
     std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
@@ -53,14 +76,7 @@ TEST(Tether, FreeRadiusLetsAVertexMoveThatFarForNothing) {
     objective.set_anchors(anchors, 2.0, 0.3);
     // Only the first spring pulls: 2 x (0.5 - 0.3)^2 over 72 terms.
     EXPECT_NEAR(objective_at(objective, x), 1.0 + 2.0 * 0.04 / 72.0, 1e-12);
-    std::vector<double> g(x.size());
-    objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
-    for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{9}, std::size_t{10}}) {
-        std::vector<double> plus = x, minus = x;
-        plus[k] += 1e-6;
-        minus[k] -= 1e-6;
-        EXPECT_NEAR(g[k], (objective_at(objective, plus) - objective_at(objective, minus)) / 2e-6, 1e-6) << "variable " << k;
-    }
+    expect_gradient_matches(objective, x, {0, 1, 9, 10});
     auto c = make_constraints(mesh, ConstraintOptions{});
     ASSERT_TRUE(static_cast<bool>(c));
     EXPECT_THROW(c->tether_surface_vertices(mesh, 1.0, -0.1), std::invalid_argument);
@@ -72,13 +88,8 @@ TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
     // Unit cubes in [0, 2]^3 under the plate z = 2.5: every sample is 0.5 above the top quads.
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
     const TriangleSurface surface = plate(2.5);
-    ConstraintOptions sliding;
-    sliding.boundary = BoundaryMode::surface;
-    sliding.surface = &surface;
-    auto s = make_constraints(mesh, sliding);
-    ASSERT_TRUE(static_cast<bool>(s));
-    s->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
-    const auto ties = opt_detail::coverage_ties(mesh, *s, 3.0, 1);
+    const VertexConstraints s = covering_top(mesh, surface);
+    const auto ties = opt_detail::coverage_ties(mesh, s, 3.0, 1);
     // The plate's 4 vertices and 2 triangle centres.
     ASSERT_EQ(ties.size(), 6u);
     double area = 0.0;
@@ -98,14 +109,9 @@ TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
     EXPECT_EQ(objective.plane_tie_count(), 6u);
     // weight x area x (0.5 - 0.2)^2 over 72 terms (edge length 1: the plate's area in cells is 4).
     EXPECT_NEAR(objective_at(objective, x), 1.0 + 3.0 * 4.0 * 0.09 / 72.0, 1e-12);
-    std::vector<double> g(x.size());
-    objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
-    for (std::size_t k = 0; k < x.size(); ++k) {
-        std::vector<double> plus = x, minus = x;
-        plus[k] += 1e-6;
-        minus[k] -= 1e-6;
-        EXPECT_NEAR(g[k], (objective_at(objective, plus) - objective_at(objective, minus)) / 2e-6, 1e-6) << "variable " << k;
-    }
+    std::vector<std::size_t> all(x.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+    expect_gradient_matches(objective, x, all);
     // Sliding along the plane costs nothing: the top moved sideways by 0.4, the ties unchanged.
     std::vector<double> slid = x;
     for (std::size_t i = 0; i < movable.size(); ++i)
@@ -123,24 +129,15 @@ TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
 TEST(SurfaceCoverage, NoTieToQuadsFacingAwayOrOutOfReach) {
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
     const TriangleSurface downward = plate(2.5, false);
-    ConstraintOptions sliding;
-    sliding.boundary = BoundaryMode::surface;
-    sliding.surface = &downward;
-    auto s = make_constraints(mesh, sliding);
-    ASSERT_TRUE(static_cast<bool>(s));
-    s->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
-    EXPECT_TRUE(opt_detail::coverage_ties(mesh, *s, 3.0, 1).empty());  // the other side of a thin part
+    EXPECT_TRUE(opt_detail::coverage_ties(mesh, covering_top(mesh, downward), 3.0, 1).empty());  // the other side of a thin part
     const TriangleSurface far = plate(6.0);
-    sliding.surface = &far;
-    auto t = make_constraints(mesh, sliding);
-    ASSERT_TRUE(static_cast<bool>(t));
-    t->cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.2);
-    EXPECT_TRUE(opt_detail::coverage_ties(mesh, *t, 3.0, 1).empty());
-    EXPECT_EQ(opt_detail::coverage_ties(mesh, *t, 5.0, 1).size(), 6u);
+    VertexConstraints t = covering_top(mesh, far);
+    EXPECT_TRUE(opt_detail::coverage_ties(mesh, t, 3.0, 1).empty());
+    EXPECT_EQ(opt_detail::coverage_ties(mesh, t, 5.0, 1).size(), 6u);
     // Refusals.
-    EXPECT_THROW(t->cover_surface(mesh, top_quads(mesh, 2.0), -1.0, 0.2), std::invalid_argument);
-    EXPECT_THROW(t->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, -0.2), std::invalid_argument);
-    EXPECT_THROW(t->cover_surface(mesh, {{Vertex(0), Vertex(1), Vertex(2), Vertex(999)}}, 1.0, 0.2), std::invalid_argument);
+    EXPECT_THROW(t.cover_surface(mesh, top_quads(mesh, 2.0), -1.0, 0.2), std::invalid_argument);
+    EXPECT_THROW(t.cover_surface(mesh, top_quads(mesh, 2.0), 1.0, -0.2), std::invalid_argument);
+    EXPECT_THROW(t.cover_surface(mesh, {{Vertex(0), Vertex(1), Vertex(2), Vertex(999)}}, 1.0, 0.2), std::invalid_argument);
     auto none = make_constraints(mesh, ConstraintOptions{});
     ASSERT_TRUE(static_cast<bool>(none));
     EXPECT_THROW(none->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2), std::invalid_argument);
