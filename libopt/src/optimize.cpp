@@ -184,6 +184,9 @@ public:
             SolveOutcome o = solve_with_restarts(objective, x, "shape", terms, options_.max_iterations);
             consider(x);
             termination = o.termination;
+            // The polish needs an untangled x: judged on where the shape phase ended, which may
+            // have untangled what its start left (it runs with the untangling's regularisation).
+            objective.evaluate(x.data(), nullptr, shape_terms, &stats);
             // Polish: the inverse scaled Jacobian to the power 1.5 over the whole mesh (kept if the
             // minimum does not drop), then a spot pass on the worst 1 % of the hexes with its
             // square (weighing the worst corners more; kept if it lifts the minimum at a cost of
