@@ -61,7 +61,17 @@ void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std
     tbb::parallel_for(std::size_t{0}, nodes.size(), [&](std::size_t i) {
         const SurfacePoint q = surface.closest(mesh.position(nodes[i]));
         placed[i] = q.point;
-        below[i] = squared_length(q.normal) > 0 ? q.point - q.normal * depth : mesh.position(copies[i]);
+        if (!(squared_length(q.normal) > 0)) {
+            below[i] = mesh.position(copies[i]);
+            return;
+        }
+        double d = depth;
+        for (int halving = 0; halving < 2; ++halving) {
+            const SurfacePoint other = surface.closest(q.point - q.normal * d);
+            if (!(other.distance < 0.9 * d && dot(other.normal, q.normal) < 0.0)) break;
+            d *= 0.5;
+        }
+        below[i] = q.point - q.normal * d;
     });
     for (std::size_t i = 0; i < nodes.size(); ++i) {
         mesh.set_position(nodes[i], placed[i]);
