@@ -54,7 +54,10 @@ std::vector<Cell> cells_where(const HexMesh& mesh, const std::vector<std::uint8_
 
 // Moves every interface node to its closest point on the surface and its copy in the new sheet
 // (pillow's shrunken node) to `depth` below that point along the surface normal, so the sheet's
-// hexes start with the thickness `depth` wherever the surface is smooth.
+// hexes start with the thickness `depth` wherever the surface is smooth. Where the part is thinner
+// than twice that (the point `depth` below lies nearer than 0.9 depth to a part of the surface
+// facing the other way), the depth is halved, twice at most: the copies of the two sides of a thin
+// part would cross (30k hexes: bunny00's ears, armadillo's fingers).
 void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std::vector<Vertex>& copies, const TriangleSurface& surface,
                       double depth) {
     std::vector<Vec3> placed(nodes.size()), below(nodes.size());
