@@ -74,6 +74,9 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
         const SurfacePoint q = faces->closest(sample_point[i]);
         if (q.triangle < 0 || !(q.distance <= reach) || !(dot(q.normal, sample_normal[i]) > 0.0)) return;
         const auto& t = triangles[static_cast<std::size_t>(q.triangle)];
+        // A vertex let off the surface (free) is not pulled back to it: it was freed to untangle.
+        for (std::int32_t slot : t)
+            if (constraints.role(Vertex(slot)) == VertexRole::free) return;
         PlaneTie& tie = ties[i];
         tie.slots = t;
         tie.weights = barycentric(q.point, points[static_cast<std::size_t>(t[0])], points[static_cast<std::size_t>(t[1])],

@@ -26,7 +26,8 @@ struct PlaneTie {
 /// surface (a third of its triangles' area, halved) and every triangle centre (half its area) is
 /// tied to its closest point on the quads, if that point lies within `reach` and on a triangle
 /// whose normal faces the sample's (a sample on one side of a thin part is not tied to the other
-/// side). Empty when there are no coverage quads.
+/// side) and has no free vertex (one let off the surface to untangle is not pulled back to it).
+/// Empty when there are no coverage quads.
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads);
 
 }  // namespace hexsheet::opt_detail
