@@ -143,5 +143,22 @@ TEST(SurfaceCoverage, NoTieToQuadsFacingAwayOrOutOfReach) {
     EXPECT_THROW(none->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2), std::invalid_argument);
 }
 
+TEST(SurfaceCoverage, NoTieToAVertexLetOffTheSurface) {
+    const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
+    const TriangleSurface surface = plate(2.5);
+    VertexConstraints c = covering_top(mesh, surface);
+    ASSERT_EQ(opt_detail::coverage_ties(mesh, c, 3.0, 1).size(), 6u);
+    // The top's centre vertex (1, 1, 2) freed: no tie may move it, and some samples lose theirs.
+    Vertex centre;
+    for (Vertex v : mesh.vertices())
+        if (length(mesh.position(v) - Vec3{1, 1, 2}) < 1e-12) centre = v;
+    ASSERT_TRUE(centre.is_valid());
+    c.set_role(centre, VertexRole::free);
+    const auto ties = opt_detail::coverage_ties(mesh, c, 3.0, 1);
+    EXPECT_LT(ties.size(), 6u);
+    for (const auto& t : ties)
+        for (std::int32_t s : t.slots) EXPECT_NE(s, centre.idx());
+}
+
 }  // namespace
 }  // namespace hexsheet
