@@ -67,7 +67,8 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
     }
 
     std::unique_ptr<tbb::global_control> limit;
-    if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+    if (threads > 0)
+        limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
     std::vector<PlaneTie> ties(sample_point.size());
     std::vector<std::uint8_t> keep(sample_point.size(), 0);
     tbb::parallel_for(std::size_t{0}, sample_point.size(), [&](std::size_t i) {

@@ -17,8 +17,8 @@ namespace hexsheet::opt_detail {
 struct PlaneTie {
     std::array<std::int32_t, 3> slots{};
     std::array<double, 3> weights{};
-    Vec3 point;   ///< the sample
-    Vec3 normal;  ///< the surface's unit normal at the sample
+    Vec3 point;         ///< the sample
+    Vec3 normal;        ///< the surface's unit normal at the sample
     double area = 0.0;  ///< the sample's share of the surface's area
 };
 

@@ -2,6 +2,8 @@
 // the surface tied to the closest point of the mesh's surface quads, pulling once that point leaves
 // the sample's tangent plane by more than the tolerance; and the tether's free radius. What they do
 // to the pipeline is measured in docs/benchmarks.md.
+#include "surface_coverage.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include "hex_objective.h"
 #include "hexsheet/hex/grid.h"
 #include "hexsheet/opt/vertex_constraints.h"
-#include "surface_coverage.h"
 
 namespace hexsheet {
 namespace {
@@ -43,7 +44,8 @@ double objective_at(const opt_detail::HexObjective& objective, const std::vector
 }
 
 // The gradient at x against central differences of the objective, for the given variables.
-void expect_gradient_matches(const opt_detail::HexObjective& objective, const std::vector<double>& x, const std::vector<std::size_t>& variables) {
+void expect_gradient_matches(const opt_detail::HexObjective& objective, const std::vector<double>& x,
+                             const std::vector<std::size_t>& variables) {
     std::vector<double> g(x.size());
     objective.evaluate(x.data(), g.data(), opt_detail::TermSettings{});
     for (std::size_t k : variables) {
