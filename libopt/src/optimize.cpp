@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -302,9 +303,10 @@ private:
     /// sample keeps the tie (its tangent plane there faces the receding quad), a quad sliding along
     /// a flat or gently curved part is tied to new samples near it.
     void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
-        if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !all_finite(x)) return;
+        if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !constraints_.surface() || !all_finite(x)) return;
         objective.write_back(x, mesh_);
-        objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, 6.0 * objective.length_scale(), options_.threads),
+        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface());  // once per run
+        objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads),
                                  constraints_.coverage_weight(), constraints_.coverage_tolerance());
     }
 
@@ -467,6 +469,7 @@ private:
     Clock::time_point start_;
     OptimizeSummary summary_;
     const HexObjective* objective_ = nullptr;
+    std::optional<opt_detail::SurfaceSamples> samples_;  // the coverage ties' samples, made once
     State input_;
     State best_;    // by fewest inverted, then highest minimum
     State latest_;  // the last acceptable phase result

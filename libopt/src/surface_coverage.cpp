@@ -23,10 +23,44 @@ std::array<double, 3> barycentric(const Vec3& p, const Vec3& a, const Vec3& b, c
 
 }  // namespace
 
+SurfaceSamples surface_samples(const TriangleSurface& surface) {
+    const auto sp = surface.points();
+    const auto st = surface.triangles();
+    SurfaceSamples out;
+    std::vector<Vec3> vertex_normal(sp.size());
+    std::vector<double> vertex_area(sp.size(), 0.0);
+    out.points.reserve(sp.size() + st.size());
+    for (const auto& t : st) {
+        const Vec3 n = cross(sp[t[1]] - sp[t[0]], sp[t[2]] - sp[t[0]]);  // twice the area
+        const double area = 0.5 * length(n);
+        if (!(area > 0.0)) continue;
+        for (std::int32_t k : t) {
+            vertex_normal[static_cast<std::size_t>(k)] = vertex_normal[static_cast<std::size_t>(k)] + n;
+            vertex_area[static_cast<std::size_t>(k)] += area / 6.0;
+        }
+        out.points.push_back((sp[t[0]] + sp[t[1]] + sp[t[2]]) / 3.0);
+        out.normals.push_back(n / (2.0 * area));
+        out.areas.push_back(0.5 * area);
+    }
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+        const double len = length(vertex_normal[i]);
+        if (!(vertex_area[i] > 0.0) || !(len > 0.0)) continue;
+        out.points.push_back(sp[i]);
+        out.normals.push_back(vertex_normal[i] / len);
+        out.areas.push_back(vertex_area[i]);
+    }
+    return out;
+}
+
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads) {
+    if (!constraints.surface()) return {};
+    return coverage_ties(mesh, constraints, surface_samples(*constraints.surface()), reach, threads);
+}
+
+std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
+                                    int threads) {
     const auto& quads = constraints.coverage_quads();
-    const TriangleSurface* surface = constraints.surface();
-    if (quads.empty() || !surface || constraints.coverage_weight() <= 0.0) return {};
+    if (quads.empty() || constraints.coverage_weight() <= 0.0) return {};
 
     // The quads as triangles over the mesh's vertex slots.
     std::vector<Vec3> points(mesh.vertex_slots());
@@ -39,32 +73,9 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
     }
     auto faces = TriangleSurface::from_triangles(points, triangles);
     if (!faces) return {};
-
-    // The samples: the surface's vertices and triangle centres, with normals and area shares.
-    const auto sp = surface->points();
-    const auto st = surface->triangles();
-    std::vector<Vec3> vertex_normal(sp.size()), sample_point, sample_normal;
-    std::vector<double> vertex_area(sp.size(), 0.0), sample_area;
-    sample_point.reserve(sp.size() + st.size());
-    for (const auto& t : st) {
-        const Vec3 n = cross(sp[t[1]] - sp[t[0]], sp[t[2]] - sp[t[0]]);  // twice the area
-        const double area = 0.5 * length(n);
-        if (!(area > 0.0)) continue;
-        for (std::int32_t k : t) {
-            vertex_normal[static_cast<std::size_t>(k)] = vertex_normal[static_cast<std::size_t>(k)] + n;
-            vertex_area[static_cast<std::size_t>(k)] += area / 6.0;
-        }
-        sample_point.push_back((sp[t[0]] + sp[t[1]] + sp[t[2]]) / 3.0);
-        sample_normal.push_back(n / (2.0 * area));
-        sample_area.push_back(0.5 * area);
-    }
-    for (std::size_t i = 0; i < sp.size(); ++i) {
-        const double len = length(vertex_normal[i]);
-        if (!(vertex_area[i] > 0.0) || !(len > 0.0)) continue;
-        sample_point.push_back(sp[i]);
-        sample_normal.push_back(vertex_normal[i] / len);
-        sample_area.push_back(vertex_area[i]);
-    }
+    const std::vector<Vec3>& sample_point = samples.points;
+    const std::vector<Vec3>& sample_normal = samples.normals;
+    const std::vector<double>& sample_area = samples.areas;
 
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0)

@@ -22,12 +22,23 @@ struct PlaneTie {
     double area = 0.0;  ///< the sample's share of the surface's area
 };
 
+/// The samples of a surface: its triangle centres (half the triangle's area each) and its
+/// vertices (a sixth of their triangles' areas; area-weighted normals), degenerate ones left out.
+struct SurfaceSamples {
+    std::vector<Vec3> points, normals;
+    std::vector<double> areas;
+};
+SurfaceSamples surface_samples(const TriangleSurface& surface);
+
 /// The ties of constraints.coverage_quads() at the mesh's current positions: every vertex of the
 /// surface (a third of its triangles' area, halved) and every triangle centre (half its area) is
 /// tied to its closest point on the quads, if that point lies within `reach` and on a triangle
 /// whose normal faces the sample's (a sample on one side of a thin part is not tied to the other
 /// side) and has no free vertex (one let off the surface to untangle is not pulled back to it).
 /// Empty when there are no coverage quads.
+std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
+                                    int threads);
+/// The same with the samples of constraints.surface() (empty without one).
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads);
 
 }  // namespace hexsheet::opt_detail
