@@ -113,13 +113,19 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
 }  // namespace
 
 void register_mesh(CLI::App& app) {
+    // The numeric defaults are the library's own (SurfaceToHexOptions), written once.
+    static const SurfaceToHexOptions defaults;
     struct Options {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
-        double size = 0.0, feature_angle = 0.0, time_limit = 0.0, tether = 0.0, tether_radius = 0.0, cover = 10.0, cover_tolerance = 0.2;
-        bool pin = false, hold_surface = false;
-        std::size_t cells = 30000;
-        int iterations = 60, threads = 0, untangle_rounds = 15, polish = 50;
-        bool json = false, no_optimize = false, no_self_intersection = false, no_volume_correction = false;
+        double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
+               tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
+               cover_tolerance = defaults.cover_tolerance;
+        bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
+        std::size_t cells = defaults.target_hexes;
+        int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
+            polish = defaults.optimizer.polish_iterations;
+        bool json = false, no_optimize = !defaults.optimize, no_self_intersection = !defaults.check_self_intersections,
+             no_volume_correction = !defaults.correct_volume;
         WriteOptions write;
     };
     auto options = std::make_shared<Options>();
