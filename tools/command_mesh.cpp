@@ -48,6 +48,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"background_hexes", r.background_hexes},
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
+        {"staircase", {{"bumps_removed", r.bumps_removed}, {"dents_filled", r.dents_filled}}},
         {"repair", {{"added", r.repair_added}, {"removed", r.repair_removed}}},
         {"hexes", r.hexes},
         {"boundary_components", r.boundary_components},
@@ -91,7 +92,8 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
     o << ", " << d.components << " component(s)" << (r.flipped ? ", flipped (was inside out)" : "") << "\n";
     for (const std::string& n : r.notes) o << "  note       " << n << "\n";
     o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size) << "; " << r.inside_hexes << " inside, " << r.crossed_hexes
-      << " crossed; repair moved " << r.repair_added << " in, " << r.repair_removed << " out\n";
+      << " crossed; " << r.bumps_removed << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, "
+      << r.repair_removed << " out\n";
     o << "  result     " << r.hexes << " hexes";
     if (r.solid_hexes != r.hexes) o << " (" << r.solid_hexes << " of material 1)";
     o << "; boundary: " << r.boundary_components << " component(s), genus " << r.boundary_genus << "\n";
@@ -119,7 +121,7 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance;
+               cover_tolerance = defaults.cover_tolerance, staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
@@ -177,6 +179,11 @@ void register_mesh(CLI::App& app) {
                         "How far (in cells) the mesh may leave the surface's tangent plane at a point before the coverage terms pull")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--staircase-reach", options->staircase,
+                        "Remove one-cell bumps and fill one-cell dents of the staircase where the surface passes within this many cells of "
+                        "the hex's centre (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
     command->add_flag("--hold-surface-nodes", options->hold_surface,
@@ -217,6 +224,7 @@ void register_mesh(CLI::App& app) {
         so.cover = options->cover;
         so.cover_tolerance = options->cover_tolerance;
         so.pin_uncovered = options->pin;
+        so.staircase_reach = options->staircase;
         so.slide = !options->hold_surface;
         so.threads = options->threads;
         if (!global_options().quiet) so.progress = [](std::string_view line) { progress(std::string(line)); };

@@ -21,6 +21,7 @@
 #include "hexsheet/sheet/cut.h"
 #include "hexsheet/sheet/hex_set_boundary.h"
 #include "hexsheet/sheet/manifold_repair.h"
+#include "hexsheet/sheet/staircase_smoothing.h"
 #include "hexsheet/sheet/pillow.h"
 #include "stage_clock.h"
 #include "volume_correction.h"
@@ -277,6 +278,17 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- repair ---
     detail::StageClock clock_repair("repair");
     std::vector<std::uint8_t> inside = classes.inside;
+    if (options.staircase_reach > 0.0) {
+        const double reach = options.staircase_reach * report.size;
+        const StaircaseSmoothingReport smoothing = smooth_staircase(mesh, inside, [&](Cell c) {
+            Vec3 centre;
+            for (const Vec3& p : mesh.cell_points(c)) centre += p / 8.0;
+            return length(surface->closest(centre).point - centre) < reach;
+        });
+        report.bumps_removed = smoothing.removed;
+        report.dents_filled = smoothing.added;
+        say("staircase: " + count_text(smoothing.removed) + " one-cell bumps removed, " + count_text(smoothing.added) + " dents filled");
+    }
     ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
     report.repair_added = repair.added;
     report.repair_removed = repair.removed;

@@ -4,7 +4,8 @@
 //   diagnose  the surface: closed, manifold, oriented, self-intersecting, inside out (flipped)
 //   grid      a background grid of cubes 5 % larger than the bounding box (or a given hex mesh)
 //   classify  each hex by the generalised winding number of its centre (or the other rules)
-//   repair    the interface until it is a 2-manifold (no hexes touching along an edge or a node)
+//   repair    one-cell bumps and dents of the staircase, then the interface until it is a
+//             2-manifold (no hexes touching along an edge or a node)
 //   sheets    cut away the outside and pillow the solid (one sheet), or pillow both sides
 //   place     the interface nodes on the surface (closest points)
 //   optimize  untangle and shape-optimise with the boundary nodes sliding on the surface
@@ -49,6 +50,12 @@ struct SurfaceToHexOptions {
     /// slides nodes along. 0 (the default): every boundary node slides on the surface; sharp-feature
     /// capture is not done yet.
     double feature_angle_degrees = 0.0;
+    /// Before the repair, a hex with five faces on the staircase standing on a flat layer (a
+    /// one-cell bump, not a thin part's tip) or an outside hex with five inside neighbours (a
+    /// dent) is moved across when the surface passes within this many cells of its centre
+    /// (smooth_staircase): the pillow hexes at such bumps set the minimum quality of many
+    /// models. 0: none.
+    double staircase_reach = 0.5;
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
     bool pin_uncovered = false;
@@ -113,6 +120,7 @@ struct SurfaceToHexReport {
     std::size_t background_hexes = 0;
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
+    std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
     std::size_t placed_inverted = 0; ///< inverted hexes after placing the nodes, before optimising
