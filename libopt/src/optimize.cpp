@@ -191,10 +191,13 @@ public:
             // Polish: the inverse scaled Jacobian to the power 1.5 over the whole mesh (kept if the
             // minimum does not drop), then a spot pass on the worst 1 % of the hexes with its
             // square (weighing the worst corners more; kept if it lifts the minimum at a cost of
-            // at most 0.1 % of the mean).
+            // at most 0.1 % of the mean), again on the new worst 1 % while it lifts the minimum by
+            // 0.005 or more, four passes at most: where a near-degenerate hex stalls the whole-mesh
+            // line search at its first step, the spot passes are what lift the minimum.
             if (options_.polish_iterations > 0 && options_.objective != ShapeObjective::scaled_jacobian && stats.nonpositive == 0) {
                 if (!out_of_time()) polish(objective, x);
-                if (!out_of_time()) spot_polish(objective, x);
+                for (int pass = 0; pass < 4 && !out_of_time(); ++pass)
+                    if (spot_polish(objective, x) < 0.005) break;
             }
             summary_.shape_seconds = seconds_since(t0);
         } else if (termination.empty()) {
@@ -336,7 +339,8 @@ private:
         }
     }
 
-    void spot_polish(const HexObjective& objective, std::vector<double>& x) {
+    /// Returns how much it lifted the minimum scaled Jacobian (0 when not kept).
+    double spot_polish(const HexObjective& objective, std::vector<double>& x) {
         const State before = snapshot(x, false);  // also leaves x in the mesh
         // The worst 1 % of the hexes (and one ring around them).
         std::vector<double> sj;
@@ -352,9 +356,13 @@ private:
         local.rings = 1;
         const VertexConstraints held = held_constraints(objective);
         Selection sel = select(mesh_, held, local);
-        if (sel.movable.empty()) return;
+        if (sel.movable.empty()) return 0.0;
         HexObjective spot(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads);
+        // The same tether and coverage ties as the whole mesh's: the spot's surface nodes slide
+        // too, and without them a tip near the worst hexes recedes.
+        if (constraints_.tether_weight() > 0.0) spot.set_anchors(tether_anchors(spot), constraints_.tether_weight(), constraints_.tether_free_radius());
         std::vector<double> y = spot.variables();
+        tie_coverage(spot, y);
         TermSettings terms = shape_settings(ShapeObjective::scaled_jacobian);
         terms.power = 2.0;
         SolveSettings s = settings("spot polish", terms, options_.polish_iterations);
@@ -362,7 +370,7 @@ private:
         summary_.iterations += solve(spot, y, s).iterations;
         if (!all_finite(y)) {
             objective.write_back(x, mesh_);
-            return;
+            return 0.0;
         }
         spot.write_back(y, mesh_);
         std::vector<double> candidate = objective.variables_of(mesh_);
@@ -374,9 +382,10 @@ private:
         if (keep) {
             x = std::move(candidate);
             consider(x);
-        } else {
-            objective.write_back(x, mesh_);
+            return p.min_scaled_jacobian - before.min_scaled_jacobian;
         }
+        objective.write_back(x, mesh_);
+        return 0.0;
     }
 
     /// The constraints with every vertex the objective does not move held fixed.
