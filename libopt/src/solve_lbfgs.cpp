@@ -58,6 +58,12 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
     // The objective is a mean over terms, so its curvature is far from 1: scale the initial
     // inverse Hessian by the last step (Nocedal & Wright 6.20) instead of taking the identity.
     options.use_approximate_eigenvalue_bfgs_scaling = true;
+    // The Wolfe search's zoom by bisection, not Ceres' default cubic interpolation: near a
+    // barrier the trial steps meet values like 1e17 (a hex all but inverted), from which the
+    // cubic (and the quadratic) fit makes no usable step, and the solve stopped at its first
+    // iteration with a zero step ("parameter tolerance"): in 23 of 44 runs of the 30k/120k sweeps,
+    // in every phase (polish, shape, untangle). Bisection halves into the bracket instead.
+    options.line_search_interpolation_type = ceres::BISECTION;
     options.max_num_iterations = settings.max_iterations;
     options.function_tolerance = settings.function_tolerance;
     options.gradient_tolerance = 1e-4 * settings.function_tolerance;
