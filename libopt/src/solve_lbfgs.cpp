@@ -60,9 +60,10 @@ SolveOutcome solve_lbfgs(const HexObjective& objective, const VertexConstraints&
     options.use_approximate_eigenvalue_bfgs_scaling = true;
     // The Wolfe search's zoom by bisection, not Ceres' default cubic interpolation: near a
     // barrier the trial steps meet values like 1e17 (a hex all but inverted), from which the
-    // cubic (and the quadratic) fit makes no usable step, and the solve stopped at its first
-    // iteration with a zero step ("parameter tolerance"): in 23 of 44 runs of the 30k/120k sweeps,
-    // in every phase (polish, shape, untangle). Bisection halves into the bracket instead.
+    // cubic (and the quadratic) fit makes no usable step, and the solve stopped with a zero step
+    // ("parameter tolerance"): 23 such stops in 15 of 44 pipeline runs at 30k and 120k hexes, in
+    // every phase (polish 10, shape 6, untangle 5). Bisection halves into the bracket instead;
+    // with it no polish stopped so in the same 18-model sweep, a few untangle rounds still do.
     options.line_search_interpolation_type = ceres::BISECTION;
     options.max_num_iterations = settings.max_iterations;
     options.function_tolerance = settings.function_tolerance;
