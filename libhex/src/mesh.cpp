@@ -139,6 +139,12 @@ std::array<Vec3, 8> HexMesh::cell_points(Cell c) const {
     return p;
 }
 
+Vec3 HexMesh::cell_centre(Cell c) const {
+    Vec3 sum;
+    for (Vertex v : cell_vertices_[c]) sum += positions_[v];
+    return sum / 8.0;
+}
+
 std::array<Face, 6> HexMesh::cell_faces(Cell c) const {
     std::array<Face, 6> out;
     for (int i = 0; i < 6; ++i) out[i] = face_of(cell_halffaces_[c][i]);

@@ -26,11 +26,7 @@ CellClassification classify_cells(const HexMesh& mesh, const TriangleSurface& su
     std::vector<Vec3> queries;
     queries.reserve(mesh.vertex_slots() + cells.size());
     for (std::size_t v = 0; v < mesh.vertex_slots(); ++v) queries.push_back(mesh.position(Vertex(static_cast<std::int32_t>(v))));
-    for (Cell c : cells) {
-        Vec3 centre;
-        for (const Vec3& p : mesh.cell_points(c)) centre += p / 8.0;
-        queries.push_back(centre);
-    }
+    for (Cell c : cells) queries.push_back(mesh.cell_centre(c));
     const std::vector<double> w = winding.at(queries, threads);
     auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
 

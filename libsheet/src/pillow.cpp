@@ -24,9 +24,7 @@ Result<PillowReport> pillow(HexMesh& mesh, std::span<const Cell> set, const Pill
             int count = 0;
             for (Cell c : mesh.vertex_cells(v)) {
                 if (!in_set(c)) continue;
-                Vec3 cc;
-                for (const Vec3& p : mesh.cell_points(c)) cc += p / 8.0;
-                centre += cc;
+                centre += mesh.cell_centre(c);
                 ++count;
             }
             const Vec3& p = mesh.position(v);

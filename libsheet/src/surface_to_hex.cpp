@@ -281,8 +281,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     if (options.staircase_reach > 0.0) {
         const double reach = options.staircase_reach * report.size;
         const StaircaseSmoothingReport smoothing = smooth_staircase(mesh, inside, [&](Cell c) {
-            Vec3 centre;
-            for (const Vec3& p : mesh.cell_points(c)) centre += p / 8.0;
+            const Vec3 centre = mesh.cell_centre(c);
             return length(surface->closest(centre).point - centre) < reach;
         });
         report.bumps_removed = smoothing.removed;

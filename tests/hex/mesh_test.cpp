@@ -78,6 +78,7 @@ TEST(HexMesh, UnitCubeHasOutwardFacesAndTwelveEdges) {
     // Outward: the normal of each half-face (Newell) points away from the centre.
     Vec3 centre;
     for (const Vec3& p : mesh.cell_points(c)) centre += p / 8.0;
+    EXPECT_LT(length(mesh.cell_centre(c) - Vec3{0.5, 0.5, 0.5}), 1e-15);
     for (HalfFace h : mesh.cell_halffaces(c)) {
         auto vs = mesh.halfface_vertices(h);
         Vec3 a = mesh.position(vs[0]), b = mesh.position(vs[1]), d = mesh.position(vs[3]);

@@ -90,6 +90,8 @@ public:
     /// The positions as a vertex property (named "position").
     Property<Vertex, Vec3> positions() const { return positions_; }
     std::array<Vec3, 8> cell_points(Cell c) const;
+    /// The mean of the cell's eight corners.
+    Vec3 cell_centre(Cell c) const;
 
     // ---- fixed-valence adjacency (by value) ----
     const std::array<Vertex, 8>& cell_vertices(Cell c) const { return cell_vertices_[c]; }
