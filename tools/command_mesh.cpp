@@ -121,7 +121,7 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance, staircase = defaults.staircase_reach;
+               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
@@ -179,6 +179,11 @@ void register_mesh(CLI::App& app) {
                         "How far (in cells) the mesh may leave the surface's tangent plane at a point before the coverage terms pull")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--cover-reach", options->cover_reach,
+                        "How far (in cells) the mesh may be from a point of the surface before the coverage terms pull it back point to "
+                        "point (0: never)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--staircase-reach", options->staircase,
                         "Remove one-cell bumps and fill one-cell dents of the staircase where the surface passes within this many cells of "
                         "the hex's centre (0: none)")
@@ -223,6 +228,7 @@ void register_mesh(CLI::App& app) {
         so.tether_free_radius = options->tether_radius;
         so.cover = options->cover;
         so.cover_tolerance = options->cover_tolerance;
+        so.cover_reach = options->cover_reach;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;
         so.slide = !options->hold_surface;

@@ -99,9 +99,10 @@ void HexObjective::set_anchors(const std::vector<Vec3>& anchors, double weight, 
         if (std::isfinite(anchors[i].x)) anchors_.emplace_back(i, anchors[i] / length_scale_);
 }
 
-void HexObjective::set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance) {
+void HexObjective::set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance, double reach) {
     ties_.clear();
     tie_tolerance_ = std::max(tolerance, 0.0);
+    tie_reach_ = reach > 0.0 ? reach : std::numeric_limits<double>::infinity();
     if (!(weight > 0.0)) return;
     const double area_unit = length_scale_ * length_scale_;
     for (PlaneTie& t : ties) {
@@ -240,23 +241,31 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         }
     }
     // The coverage ties: weight (|n . (p - s)| - tolerance)^2 beyond the tolerance, p the tied point
-    // of a quad's triangle (its vertices variables or constants).
+    // of a quad's triangle (its vertices variables or constants), plus weight (|p - s| - reach)^2
+    // beyond the reach.
     for (const PlaneTie& t : ties_) {
         Vec3 p{};
         for (std::size_t k = 0; k < 3; ++k) p = p + positions_[static_cast<std::size_t>(t.slots[k])] * (t.weights[k] * inv_scale);
-        const double distance = dot(t.normal, p - t.point);
+        const Vec3 d = p - t.point;
+        const double distance = dot(t.normal, d);
         const double excess = std::abs(distance) - tie_tolerance_;
-        if (!(excess > 0.0)) continue;
-        sum += t.area * excess * excess;
-        if (!gradient) continue;
-        const double g = 2.0 * t.area * excess * (distance > 0.0 ? 1.0 : -1.0);
+        const double far = length(d), beyond = t.outside ? far - tie_reach_ : 0.0;
+        Vec3 g{};  // the term's gradient with respect to p
+        if (excess > 0.0) {
+            sum += t.area * excess * excess;
+            g = t.normal * (2.0 * t.area * excess * (distance > 0.0 ? 1.0 : -1.0));
+        }
+        if (beyond > 0.0) {
+            sum += t.area * beyond * beyond;
+            g = g + d * (2.0 * t.area * beyond / far);
+        }
+        if (!gradient || !(excess > 0.0 || beyond > 0.0)) continue;
         for (std::size_t k = 0; k < 3; ++k) {
             const std::int32_t var = variable_of_[static_cast<std::size_t>(t.slots[k])];
             if (var < 0) continue;
-            const double gk = g * t.weights[k];
-            gradient[3 * var] += gk * t.normal.x;
-            gradient[3 * var + 1] += gk * t.normal.y;
-            gradient[3 * var + 2] += gk * t.normal.z;
+            gradient[3 * var] += t.weights[k] * g.x;
+            gradient[3 * var + 1] += t.weights[k] * g.y;
+            gradient[3 * var + 2] += t.weights[k] * g.z;
         }
     }
     const double norm = term_count() > 0 ? 1.0 / static_cast<double>(term_count()) : 0.0;

@@ -72,7 +72,8 @@ public:
     /// weight * area / length_scale^2 * (|n . (p - s)| / length_scale - tolerance)^2 once the tied
     /// point p is farther than `tolerance` length scales from the sample's tangent plane. Ties
     /// without a movable vertex are dropped.
-    void set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance);
+    void set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance,
+                        double reach = std::numeric_limits<double>::infinity());
     std::size_t plane_tie_count() const { return ties_.size(); }
 
     /// The 8 vertex slots of one cell of the objective: used by the trust-region solver to build
@@ -109,6 +110,7 @@ private:
     double anchor_free_radius_ = 0.0;  // in length scales
     std::vector<PlaneTie> ties_;         // points in variable units, area as the tie's weight
     double tie_tolerance_ = 0.0;         // in length scales
+    double tie_reach_ = std::numeric_limits<double>::infinity();  // in length scales
     // A task arena of the requested size, built once, and one accumulator per block of cells
     // (its gradient buffer allocated by the first evaluation with a gradient, then reused).
     std::unique_ptr<tbb::task_arena> arena_;

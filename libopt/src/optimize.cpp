@@ -310,7 +310,7 @@ private:
         objective.write_back(x, mesh_);
         if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface());  // once per run
         objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads),
-                                 constraints_.coverage_weight(), constraints_.coverage_tolerance());
+                                 constraints_.coverage_weight(), constraints_.coverage_tolerance(), constraints_.coverage_reach());
     }
 
     /// The tether anchors of the objective's movable vertices (NaN for those not on the surface).

@@ -96,6 +96,7 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
         tie.point = sample_point[i];
         tie.normal = sample_normal[i];
         tie.area = sample_area[i];
+        tie.outside = dot(q.normal, sample_point[i] - q.point) > 0.0;
         keep[i] = 1;
     });
     std::size_t n = 0;

@@ -143,9 +143,11 @@ void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double weig
     for (Vertex v : mesh.vertices()) anchors_[slot(v)] = mesh.position(v);
 }
 
-void VertexConstraints::cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance) {
+void VertexConstraints::cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance,
+                                      double reach) {
     if (!(weight >= 0.0)) throw std::invalid_argument("VertexConstraints::cover_surface: the weight must be >= 0");
     if (!(tolerance >= 0.0)) throw std::invalid_argument("VertexConstraints::cover_surface: the tolerance must be >= 0");
+    if (!(reach > 0.0)) throw std::invalid_argument("VertexConstraints::cover_surface: the reach must be > 0");
     if (!surface_) throw std::invalid_argument("VertexConstraints::cover_surface: the constraints have no surface");
     for (const auto& q : quads)
         for (Vertex v : q)
@@ -154,6 +156,7 @@ void VertexConstraints::cover_surface(const HexMesh& mesh, std::vector<std::arra
     coverage_quads_ = std::move(quads);
     coverage_weight_ = weight;
     coverage_tolerance_ = tolerance;
+    coverage_reach_ = reach;
 }
 
 Result<VertexConstraints> make_constraints(const HexMesh& mesh, const ConstraintOptions& options) {

@@ -404,7 +404,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             std::vector<std::array<Vertex, 4>> faces;
             faces.reserve(quads.quads.size());
             for (HalfFace h : quads.quads) faces.push_back(mesh.halfface_vertices(h));
-            constraints->cover_surface(mesh, std::move(faces), options.cover, options.cover_tolerance);
+            constraints->cover_surface(mesh, std::move(faces), options.cover, options.cover_tolerance,
+                                       options.cover_reach > 0.0 ? options.cover_reach : std::numeric_limits<double>::infinity());
         }
         OptimizeOptions optimizer = options.optimizer;
         // A fresh placement untangles in a few rounds or not at all with the nodes on the surface

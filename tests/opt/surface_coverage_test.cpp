@@ -128,6 +128,44 @@ TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
     EXPECT_NEAR(objective_at(objective, x), 1.0, 1e-12);
 }
 
+TEST(SurfaceCoverage, BeyondTheReachTiesPullPointToPoint) {
+    // As above, the samples 0.5 above the top quads; the plane term off (tolerance 0.6), reach 1.
+    const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
+    const TriangleSurface surface = plate(2.5);
+    const VertexConstraints s = covering_top(mesh, surface);
+    const auto ties = opt_detail::coverage_ties(mesh, s, 3.0, 1);
+    ASSERT_EQ(ties.size(), 6u);
+    std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
+    opt_detail::HexObjective objective(mesh, std::vector<Cell>(mesh.cells().begin(), mesh.cells().end()), movable, {}, 1);
+    const std::vector<double> x = objective.variables();
+    objective.set_plane_ties(ties, 3.0, 0.6, 1.0);
+    EXPECT_NEAR(objective_at(objective, x), 1.0, 1e-12);  // every tied point 0.5 from its sample
+    // The top slid sideways by 1.2: each tied point is now sqrt(1.2^2 + 0.5^2) = 1.3 from its
+    // sample, 0.3 beyond the reach: weight x area x 0.3^2 over 72 terms more than the shapes alone.
+    std::vector<double> slid = x;
+    for (std::size_t i = 0; i < movable.size(); ++i)
+        if (std::abs(mesh.position(movable[i]).z - 2.0) < 1e-12) slid[3 * i] += 1.2;
+    const double tied = objective_at(objective, slid);
+    std::vector<std::size_t> all(x.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+    expect_gradient_matches(objective, slid, all);
+    objective.set_plane_ties(ties, 3.0, 0.6);  // no reach: sliding is free again
+    EXPECT_NEAR(tied - objective_at(objective, slid), 3.0 * 4.0 * 0.09 / 72.0, 1e-12);
+    for (const auto& tie : ties) EXPECT_TRUE(tie.outside);
+    // A sample inside the mesh (the plate at z = 1.5, under the top quads: a part the hexes closed
+    // over) is tied, but never pulled point to point.
+    const TriangleSurface under = plate(1.5);
+    const auto inner = opt_detail::coverage_ties(mesh, covering_top(mesh, under), 3.0, 1);
+    ASSERT_EQ(inner.size(), 6u);
+    for (const auto& tie : inner) EXPECT_FALSE(tie.outside);
+    objective.set_plane_ties(inner, 3.0, 0.6, 1.0);
+    const double inner_tied = objective_at(objective, slid);
+    objective.set_plane_ties(inner, 3.0, 0.6);
+    EXPECT_NEAR(inner_tied, objective_at(objective, slid), 1e-12);
+    VertexConstraints t = covering_top(mesh, surface);
+    EXPECT_THROW(t.cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2, 0.0), std::invalid_argument);
+}
+
 TEST(SurfaceCoverage, NoTieToQuadsFacingAwayOrOutOfReach) {
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
     const TriangleSurface downward = plate(2.5, false);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <span>
+#include <limits>
 #include <vector>
 
 #include "hexsheet/hex/mesh.h"
@@ -91,14 +92,22 @@ public:
     /// objective once that point p leaves the sample's tangent plane by more than `tolerance` h
     /// (s the sample, n the surface normal there, a its share of the surface's area, h the mean edge
     /// length). Sliding along flat parts costs nothing; sliding off a tip, an ear or the crest of a
-    /// thin part — what a closest-point projection lets drift — does. The ties are made afresh at
-    /// each start from the positions then. Weight 0 turns it off. The trust-region solver ignores
-    /// it. Throws std::invalid_argument for a negative weight or tolerance, a quad vertex that is
-    /// not live, or no surface.
-    void cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance);
+    /// thin part — what a closest-point projection lets drift — does. A second term of the same
+    /// weight, weight * (a / h^2) * (|p - s| / h - reach)^2, joins once p is farther than `reach` h
+    /// from the sample itself, if the sample lay outside the quads when tied: at a tip the quads can
+    /// slide sideways in the tip's tangent plane for free and leave the tip uncovered (the
+    /// two-sided Hausdorff distance is point to point); a sample inside lies on a gap or tunnel the
+    /// hexes closed over, which pulling would only squeeze. The
+    /// ties are made afresh at each start from the positions then. Weight 0 turns it off. The
+    /// trust-region solver ignores it. Throws std::invalid_argument for a negative weight or
+    /// tolerance, a reach <= 0 (+infinity: no second term), a quad vertex that is not live, or no
+    /// surface.
+    void cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance,
+                       double reach = std::numeric_limits<double>::infinity());
     const std::vector<std::array<Vertex, 4>>& coverage_quads() const { return coverage_quads_; }
     double coverage_weight() const { return coverage_weight_; }
     double coverage_tolerance() const { return coverage_tolerance_; }
+    double coverage_reach() const { return coverage_reach_; }
     const Vec3& anchor(Vertex v) const { return anchors_[static_cast<std::size_t>(v.idx())]; }
 
 private:
@@ -119,6 +128,7 @@ private:
     std::vector<std::array<Vertex, 4>> coverage_quads_;
     double coverage_weight_ = 0.0;
     double coverage_tolerance_ = 0.0;
+    double coverage_reach_ = std::numeric_limits<double>::infinity();
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;

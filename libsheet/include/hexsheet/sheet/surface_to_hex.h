@@ -71,6 +71,9 @@ struct SurfaceToHexOptions {
     /// cells) a quad may leave a sample's tangent plane before they pull.
     double cover = 10.0;
     double cover_tolerance = 0.2;
+    /// How far (in cells) a quad's tied point may be from its sample before the coverage terms
+    /// also pull it back point to point (a tip the quads slid off sideways); 0: never.
+    double cover_reach = 0.5;
     /// Let the surface nodes slide on the surface while optimising (off: they stay where the
     /// placement put them, except around hexes that stay inverted).
     bool slide = true;
