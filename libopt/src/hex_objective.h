@@ -70,7 +70,9 @@ public:
     void set_anchors(const std::vector<Vec3>& anchors, double weight, double free_radius = 0.0);
     /// Coverage ties (see VertexConstraints::cover_surface): each adds
     /// weight * area / length_scale^2 * (|n . (p - s)| / length_scale - tolerance)^2 once the tied
-    /// point p is farther than `tolerance` length scales from the sample's tangent plane. Ties
+    /// point p is farther than `tolerance` length scales from the sample's tangent plane, plus
+    /// weight * area / length_scale^2 * (|p - s| / length_scale - reach)^2 once p is farther than
+    /// `reach` from the sample itself, for the ties marked `outside` (reach <= 0: +infinity). Ties
     /// without a movable vertex are dropped.
     void set_plane_ties(std::vector<PlaneTie> ties, double weight, double tolerance,
                         double reach = std::numeric_limits<double>::infinity());

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <memory>
 #include <string>
-#include <span>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "hexsheet/hex/mesh.h"
@@ -97,11 +97,10 @@ public:
     /// from the sample itself, if the sample lay outside the quads when tied: at a tip the quads can
     /// slide sideways in the tip's tangent plane for free and leave the tip uncovered (the
     /// two-sided Hausdorff distance is point to point); a sample inside lies on a gap or tunnel the
-    /// hexes closed over, which pulling would only squeeze. The
-    /// ties are made afresh at each start from the positions then. Weight 0 turns it off. The
-    /// trust-region solver ignores it. Throws std::invalid_argument for a negative weight or
-    /// tolerance, a reach <= 0 (+infinity: no second term), a quad vertex that is not live, or no
-    /// surface.
+    /// hexes closed over, which pulling would only squeeze. The ties are made afresh at each start
+    /// from the positions then. Weight 0 turns it off. The trust-region solver ignores it. Throws
+    /// std::invalid_argument for a negative weight or tolerance, a reach <= 0 (+infinity: no
+    /// second term), a quad vertex that is not live, or no surface.
     void cover_surface(const HexMesh& mesh, std::vector<std::array<Vertex, 4>> quads, double weight, double tolerance,
                        double reach = std::numeric_limits<double>::infinity());
     const std::vector<std::array<Vertex, 4>>& coverage_quads() const { return coverage_quads_; }
