@@ -180,8 +180,8 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--cover-reach", options->cover_reach,
-                        "How far (in cells) the mesh may be from a point of the surface before the coverage terms pull it back point to "
-                        "point (0: never)")
+                        "How far (in cells) the mesh may recede from a point of the surface before the coverage terms pull it back point "
+                        "to point (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--staircase-reach", options->staircase,

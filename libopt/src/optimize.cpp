@@ -304,7 +304,8 @@ private:
     /// six edge lengths: a tip the placement left short by three cells is still reached), so that
     /// each solve pulls back what the sliding let go of since the last: a tip receding from its
     /// sample keeps the tie (its tangent plane there faces the receding quad), a quad sliding along
-    /// a flat or gently curved part is tied to new samples near it.
+    /// a flat or gently curved part is tied to new samples near it (and, beyond the reach of
+    /// VertexConstraints::cover_surface, pulled back to its sample when it lay behind it).
     void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
         if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !constraints_.surface() || !all_finite(x)) return;
         objective.write_back(x, mesh_);

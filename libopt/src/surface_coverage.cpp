@@ -96,6 +96,10 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
         tie.point = sample_point[i];
         tie.normal = sample_normal[i];
         tie.area = sample_area[i];
+        // Judged by the normal of the quad's triangle. The sample's own normal is the other
+        // choice (where the closest point lies on an edge of the quads at a sharp tip, the
+        // triangle's normal can face away from the sample): measured, it left bull with 5
+        // inverted hexes at 30k (docs/benchmarks.md).
         tie.outside = dot(q.normal, sample_point[i] - q.point) > 0.0;
         keep[i] = 1;
     });

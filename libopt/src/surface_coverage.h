@@ -20,9 +20,10 @@ struct PlaneTie {
     Vec3 point;         ///< the sample
     Vec3 normal;        ///< the surface's unit normal at the sample
     double area = 0.0;  ///< the sample's share of the surface's area
-    /// The sample lay outside the quads when tied (in front of the closest one): the mesh
-    /// receded from it. Only such ties pull point to point (a sample inside the mesh lies on a
-    /// part the hexes closed over, a gap or a tunnel, which pulling would only squeeze).
+    /// The sample lay outside the quads when tied (in front of the triangle holding its closest
+    /// point): the mesh receded from it. Only such ties pull point to point (a sample inside the
+    /// mesh lies on a part the hexes closed over, a gap or a tunnel, which pulling would only
+    /// squeeze).
     bool outside = false;
 };
 

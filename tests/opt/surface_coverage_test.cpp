@@ -1,12 +1,14 @@
 // The coverage ties (VertexConstraints::cover_surface, libopt/src/surface_coverage.h): samples of
 // the surface tied to the closest point of the mesh's surface quads, pulling once that point leaves
-// the sample's tangent plane by more than the tolerance; and the tether's free radius. What they do
+// the sample's tangent plane by more than the tolerance, or (where the mesh receded from the
+// sample) the sample itself by more than the reach; and the tether's free radius. What they do
 // to the pipeline is measured in docs/benchmarks.md.
 #include "surface_coverage.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "hex_objective.h"
 #include "hexsheet/hex/grid.h"
@@ -151,6 +153,8 @@ TEST(SurfaceCoverage, BeyondTheReachTiesPullPointToPoint) {
     expect_gradient_matches(objective, slid, all);
     objective.set_plane_ties(ties, 3.0, 0.6);  // no reach: sliding is free again
     EXPECT_NEAR(tied - objective_at(objective, slid), 3.0 * 4.0 * 0.09 / 72.0, 1e-12);
+    objective.set_plane_ties(ties, 3.0, 0.2, 1.0);  // both terms pulling at once
+    expect_gradient_matches(objective, slid, all);
     for (const auto& tie : ties) EXPECT_TRUE(tie.outside);
     // A sample inside the mesh (the plate at z = 1.5, under the top quads: a part the hexes closed
     // over) is tied, but never pulled point to point.
@@ -163,6 +167,9 @@ TEST(SurfaceCoverage, BeyondTheReachTiesPullPointToPoint) {
     objective.set_plane_ties(inner, 3.0, 0.6);
     EXPECT_NEAR(inner_tied, objective_at(objective, slid), 1e-12);
     VertexConstraints t = covering_top(mesh, surface);
+    EXPECT_EQ(t.coverage_reach(), std::numeric_limits<double>::infinity());  // no reach unless asked
+    t.cover_surface(mesh, top_quads(mesh, 2.0), 3.0, 0.6, 1.0);
+    EXPECT_EQ(t.coverage_reach(), 1.0);
     EXPECT_THROW(t.cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2, 0.0), std::invalid_argument);
 }
 

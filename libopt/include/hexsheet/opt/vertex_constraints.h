@@ -4,9 +4,9 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -91,10 +91,11 @@ public:
     /// faces it, and a term weight * (a / h^2) * (|n . (p - s)| / h - tolerance)^2 joins the
     /// objective once that point p leaves the sample's tangent plane by more than `tolerance` h
     /// (s the sample, n the surface normal there, a its share of the surface's area, h the mean edge
-    /// length). Sliding along flat parts costs nothing; sliding off a tip, an ear or the crest of a
-    /// thin part — what a closest-point projection lets drift — does. A second term of the same
-    /// weight, weight * (a / h^2) * (|p - s| / h - reach)^2, joins once p is farther than `reach` h
-    /// from the sample itself, if the sample lay outside the quads when tied: at a tip the quads can
+    /// length). Sliding along flat parts costs nothing up to the reach below; sliding off a tip, an
+    /// ear or the crest of a thin part — what a closest-point projection lets drift — does. A second
+    /// term of the same weight, weight * (a / h^2) * (|p - s| / h - reach)^2, joins once p is
+    /// farther than `reach` h from the sample itself, if the sample lay outside the quads when tied
+    /// (in front of the triangle holding p: the mesh receded from it): at a tip the quads can
     /// slide sideways in the tip's tangent plane for free and leave the tip uncovered (the
     /// two-sided Hausdorff distance is point to point); a sample inside lies on a gap or tunnel the
     /// hexes closed over, which pulling would only squeeze. The ties are made afresh at each start

@@ -72,7 +72,8 @@ struct SurfaceToHexOptions {
     double cover = 10.0;
     double cover_tolerance = 0.2;
     /// How far (in cells) a quad's tied point may be from its sample before the coverage terms
-    /// also pull it back point to point (a tip the quads slid off sideways); 0: never.
+    /// also pull it back point to point, where the mesh receded from the sample (a tip the quads
+    /// slid off sideways; not a gap or tunnel the hexes closed over); 0 or less: never.
     double cover_reach = 0.5;
     /// Let the surface nodes slide on the surface while optimising (off: they stay where the
     /// placement put them, except around hexes that stay inverted).
