@@ -54,6 +54,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"boundary_components", r.boundary_components},
         {"boundary_genus", r.boundary_genus},
         {"released_nodes", r.released_nodes},
+        {"loosened_nodes", r.loosened_nodes},
         {"volume_correction", {{"scale", r.volume_correction_scale}, {"max_offset", r.volume_correction_offset}}},
         {"placed_inverted", r.placed_inverted},
         {"pinned_nodes", r.pinned_nodes},
@@ -121,7 +122,8 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, staircase = defaults.staircase_reach;
+               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor,
+               staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
@@ -184,6 +186,11 @@ void register_mesh(CLI::App& app) {
                         "to point (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--quality-floor", options->quality_floor,
+                        "Hexes still below this scaled Jacobian after optimising get the surface nodes around them let off the surface "
+                        "(still tied to it) and optimised again (0: never)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--staircase-reach", options->staircase,
                         "Remove one-cell bumps and fill one-cell dents of the staircase where the surface passes within this many cells of "
                         "the hex's centre (0: none)")
@@ -229,6 +236,7 @@ void register_mesh(CLI::App& app) {
         so.cover = options->cover;
         so.cover_tolerance = options->cover_tolerance;
         so.cover_reach = options->cover_reach;
+        so.quality_floor = options->quality_floor;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;
         so.slide = !options->hold_surface;

@@ -88,7 +88,7 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
         const auto& t = triangles[static_cast<std::size_t>(q.triangle)];
         // A vertex let off the surface (free) is not pulled back to it: it was freed to untangle.
         for (std::int32_t slot : t)
-            if (constraints.role(Vertex(slot)) == VertexRole::free) return;
+            if (constraints.role(Vertex(slot)) == VertexRole::free && !constraints.keeps_covering(Vertex(slot))) return;
         PlaneTie& tie = ties[i];
         tie.slots = t;
         tie.weights = barycentric(q.point, points[static_cast<std::size_t>(t[0])], points[static_cast<std::size_t>(t[1])],

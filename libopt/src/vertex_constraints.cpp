@@ -131,6 +131,13 @@ void VertexConstraints::set_role(Vertex v, VertexRole r, std::span<const std::ar
     }
 }
 
+void VertexConstraints::keep_covering(Vertex v) {
+    if (!v.is_valid() || slot(v) >= roles_.size() || !live_[slot(v)])
+        throw std::invalid_argument("VertexConstraints::keep_covering: vertex " + std::to_string(v.idx()) + " is not a live vertex");
+    if (keep_covering_.empty()) keep_covering_.assign(roles_.size(), 0);
+    keep_covering_[slot(v)] = 1;
+}
+
 void VertexConstraints::tether_surface_vertices(const HexMesh& mesh, double weight, double free_radius) {
     if (!(weight >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the weight must be >= 0");
     if (!(free_radius >= 0.0)) throw std::invalid_argument("VertexConstraints::tether_surface_vertices: the free radius must be >= 0");

@@ -176,6 +176,22 @@ std::vector<Vertex> pin_uncovered(HexMesh& mesh, std::span<const Cell> solid, co
 
 // Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
 // E = 2F, and chi = 2 - 2 genus per component).
+// `cells` and `rings` layers of the hexes around them (sharing a vertex), sorted.
+std::vector<Cell> grow_by_rings(const HexMesh& mesh, std::vector<Cell> cells, int rings) {
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    for (int r = 0; r < rings; ++r) {
+        std::vector<Cell> grown;
+        for (Cell c : cells)
+            for (Vertex v : mesh.cell_vertices(c))
+                for (Cell n : mesh.vertex_cells(v)) grown.push_back(n);
+        std::sort(grown.begin(), grown.end());
+        grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
+        cells = std::move(grown);
+    }
+    return cells;
+}
+
 std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<const Cell> solid) {
     const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
     std::unordered_map<std::int32_t, std::int32_t> parent;
@@ -449,16 +465,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         };
         auto release = [&]() -> Status {
             for (int ring = 0; ring < 4 && !summary->still_inverted.empty(); ++ring) {
-                std::vector<Cell> region = summary->still_inverted;
-                for (int r = 0; r <= ring; ++r) {
-                    std::vector<Cell> grown;
-                    for (Cell c : region)
-                        for (Vertex v : mesh.cell_vertices(c))
-                            for (Cell n : mesh.vertex_cells(v)) grown.push_back(n);
-                    std::sort(grown.begin(), grown.end());
-                    grown.erase(std::unique(grown.begin(), grown.end()), grown.end());
-                    region = std::move(grown);
-                }
+                const std::vector<Cell> region = grow_by_rings(mesh, summary->still_inverted, ring + 1);
                 // Held nodes first slide on the surface; sliding ones leave it.
                 for (Cell c : region)
                     for (Vertex v : mesh.cell_vertices(c)) {
@@ -511,8 +518,43 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             add(*summary);
             say("optimize: the whole mesh again: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
         }
+        if (options.quality_floor > 0.0 && summary->still_inverted.empty()) {
+            // The hexes still below the floor are held by the surface: where it curves within a
+            // cell, a boundary face on it cannot be square. Their surface nodes leave the surface
+            // but stay tied to the samples they cover (so they may even come closer to a tip than
+            // the projection let them), one more ring of hexes each time.
+            for (int ring = 0; ring < 3; ++ring) {
+                std::vector<Cell> poor;
+                for (Cell c : mesh.cells())
+                    if (hex_scaled_jacobian(mesh.cell_points(c)) < options.quality_floor) poor.push_back(c);
+                if (poor.empty()) break;
+                const double min_before = summary->after.min_scaled_jacobian;
+                std::size_t loosened = 0;
+                for (Cell c : grow_by_rings(mesh, std::move(poor), ring))
+                    for (Vertex v : mesh.cell_vertices(c))
+                        if (constraints->role(v) == VertexRole::surface) {
+                            constraints->set_role(v, VertexRole::free);
+                            constraints->keep_covering(v);
+                            ++loosened;
+                        }
+                report.loosened_nodes += loosened;
+                OptimizeOptions local = optimizer;
+                local.time_limit_seconds = remaining();
+                local.local_threshold = options.quality_floor;
+                local.rings = 2;
+                summary = optimize(mesh, *constraints, local);
+                if (!summary) return summary.error();
+                add(*summary);
+                say("optimize: " + count_text(loosened) + " surface nodes of the hexes below " + std::to_string(options.quality_floor) +
+                    " let off the surface: min scaled Jacobian " + std::to_string(min_before) + " -> " +
+                    std::to_string(summary->after.min_scaled_jacobian));
+            }
+        }
         if (report.released_nodes > 0)
             report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");
+        if (report.loosened_nodes > 0)
+            report.notes.push_back(count_text(report.loosened_nodes) + " surface nodes were let off the surface, still tied to it, to lift the hexes below " +
+                                   std::to_string(options.quality_floor));
         report.optimizer = std::move(total);
         report.stages.push_back(clock_optimize.finish(report.optimizer->termination));
         say("optimize: " + report.optimizer->termination + ", " + count_text(report.optimizer->after.inverted) + " inverted, min scaled Jacobian " +

@@ -190,7 +190,7 @@ TEST(SurfaceCoverage, NoTieToQuadsFacingAwayOrOutOfReach) {
     EXPECT_THROW(none->cover_surface(mesh, top_quads(mesh, 2.0), 1.0, 0.2), std::invalid_argument);
 }
 
-TEST(SurfaceCoverage, NoTieToAVertexLetOffTheSurface) {
+TEST(SurfaceCoverage, NoTieToAVertexLetOffTheSurfaceUnlessKeptCovering) {
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});
     const TriangleSurface surface = plate(2.5);
     VertexConstraints c = covering_top(mesh, surface);
@@ -205,6 +205,17 @@ TEST(SurfaceCoverage, NoTieToAVertexLetOffTheSurface) {
     EXPECT_LT(ties.size(), 6u);
     for (const auto& t : ties)
         for (std::int32_t s : t.slots) EXPECT_NE(s, centre.idx());
+    // Let off the surface for quality instead (kept covering): tied as before, the centre too.
+    EXPECT_FALSE(c.keeps_covering(centre));
+    c.keep_covering(centre);
+    EXPECT_TRUE(c.keeps_covering(centre));
+    const auto kept = opt_detail::coverage_ties(mesh, c, 3.0, 1);
+    ASSERT_EQ(kept.size(), 6u);
+    bool centre_tied = false;
+    for (const auto& t : kept)
+        for (std::int32_t s : t.slots) centre_tied = centre_tied || s == centre.idx();
+    EXPECT_TRUE(centre_tied);
+    EXPECT_THROW(c.keep_covering(Vertex(999)), std::invalid_argument);
 }
 
 }  // namespace

@@ -86,7 +86,8 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     const TriangleSurface sphere = surface_of(cases::icosphere(5, 1.0));
     SurfaceToHexOptions options;
     options.target_hexes = 4000;
-    options.correct_volume = false;  // so every boundary node stays on the surface
+    options.correct_volume = false;  // so every boundary node stays on the surface,
+    options.quality_floor = 0.0;     // and none is let off it for quality
     auto result = surface_to_hex(sphere, options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const HexMesh& mesh = result->mesh;
@@ -120,6 +121,31 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     EXPECT_LT(result->report.fidelity.volume_change, 0.0);
     ASSERT_EQ(result->report.stages.size(), stages.size());
     for (std::size_t i = 0; i < stages.size(); ++i) EXPECT_EQ(result->report.stages[i].name, stages[i]);
+}
+
+TEST(SurfaceToHex, QualityFloorLetsTheNodesOfThePoorHexesOffTheSurface) {
+    // A floor above the minimum the run reaches without one: the nodes of the hexes below it leave
+    // the surface (still tied to it) and the minimum does not drop; without a floor none leaves.
+    const TriangleSurface sphere = surface_of(cases::icosphere(4, 1.0));
+    SurfaceToHexOptions options;
+    options.target_hexes = 2000;
+    options.quality_floor = 0.0;
+    auto plain = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
+    EXPECT_EQ(plain->report.loosened_nodes, 0u);
+    const double plain_min = judge(plain->mesh).min_sj;
+    options.quality_floor = std::min(plain_min + 0.1, 0.95);
+    auto floored = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(floored)) << floored.error().message;
+    test::expect_valid(floored->mesh, "sphere with a quality floor");
+    const Judged j = judge(floored->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_GT(floored->report.loosened_nodes, 0u);
+    EXPECT_GE(j.min_sj, plain_min - 1e-9);
+    EXPECT_LT(floored->report.fidelity.hausdorff_relative(), 0.015);
+    EXPECT_LT(std::abs(floored->report.fidelity.volume_change), 0.005);
+    const auto& notes = floored->report.notes;
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return n.find("still tied to it") != std::string::npos; }));
 }
 
 TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {

@@ -108,6 +108,11 @@ public:
     double coverage_weight() const { return coverage_weight_; }
     double coverage_tolerance() const { return coverage_tolerance_; }
     double coverage_reach() const { return coverage_reach_; }
+    /// Keeps the coverage ties on a free vertex: a surface vertex let off the surface for quality
+    /// stays tied to the samples it covers (free vertices are otherwise never tied: they were
+    /// freed to untangle). Throws std::invalid_argument for a vertex that was not live.
+    void keep_covering(Vertex v);
+    bool keeps_covering(Vertex v) const { return !keep_covering_.empty() && keep_covering_[static_cast<std::size_t>(v.idx())] != 0; }
     const Vec3& anchor(Vertex v) const { return anchors_[static_cast<std::size_t>(v.idx())]; }
 
 private:
@@ -129,6 +134,7 @@ private:
     double coverage_weight_ = 0.0;
     double coverage_tolerance_ = 0.0;
     double coverage_reach_ = std::numeric_limits<double>::infinity();
+    std::vector<std::uint8_t> keep_covering_;  // slot -> 1: tied by the coverage terms even when free
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;

@@ -97,6 +97,10 @@ struct SurfaceToHexOptions {
     /// inverted after them get the surface nodes around them released (up to four growing rings).
     /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
+    /// After optimising, hexes whose scaled Jacobian is still below this floor have the surface
+    /// nodes of their boundary faces let off the surface (up to three growing rings) and are
+    /// optimised locally again (each run is kept only if the minimum does not drop). 0: never.
+    double quality_floor = 0.3;
     /// After optimising, move the boundary nodes along their normals by a common share of the gap
     /// between their faces and the surface so the volume matches the surface's (the faces are chords
     /// of a curved surface: without this a convex model loses about the mean sagitta times its area).
@@ -140,6 +144,7 @@ struct SurfaceToHexReport {
     double volume_correction_scale = 0.0;  ///< share of the face gaps the boundary nodes moved by (0: not applied)
     double volume_correction_offset = 0.0; ///< the largest such move
     std::size_t released_nodes = 0;  ///< surface nodes let off the surface to untangle (see the optimize stage)
+    std::size_t loosened_nodes = 0;  ///< surface nodes let off the surface, still tied to it, for the quality floor
     std::optional<OptimizeSummary> optimizer;
     std::vector<StageReport> stages;
     double total_seconds = 0.0;
