@@ -122,7 +122,7 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor,
+               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach,
                staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
         std::size_t cells = defaults.target_hexes;
@@ -187,8 +187,13 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--quality-floor", options->quality_floor,
-                        "Hexes still below this scaled Jacobian after optimising get the surface nodes around them let off the surface "
-                        "(still tied to it) and optimised again (0: never)")
+                        "Hexes still below this scaled Jacobian after optimising get their surface nodes let off the surface (still "
+                        "tied to it) and are optimised again (0: never)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--loosen-reach", options->loosen_reach,
+                        "The same for the hexes where the mesh fell short of the surface by more than this many cells; undone, and not "
+                        "tried again, if the mesh ends farther short anywhere (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--staircase-reach", options->staircase,
@@ -237,6 +242,7 @@ void register_mesh(CLI::App& app) {
         so.cover_tolerance = options->cover_tolerance;
         so.cover_reach = options->cover_reach;
         so.quality_floor = options->quality_floor;
+        so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;
         so.slide = !options->hold_surface;

@@ -39,17 +39,24 @@ struct Selection {
 /// those hexes that may move, and every hex touching a moving vertex (their terms change too).
 Selection select(const HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options) {
     std::vector<char> in_region(mesh.cell_slots(), 0);
-    if (options.local_threshold > 0.0) {
+    if (options.local_threshold > 0.0 || !options.local_cells.empty()) {
         std::vector<Cell> frontier;
-        for (Cell c : mesh.cells()) {
-            const auto p = mesh.cell_points(c);
-            const double sj = hex_scaled_jacobian(p);
-            // Inverted, degenerate (Verdict's 1e30 sentinel) or below the threshold.
-            if (hex_jacobian(p) <= 0.0 || !(sj <= 1.0 + 1e-9) || sj < options.local_threshold) {
+        for (Cell c : options.local_cells)
+            if (mesh.is_live(c) && !in_region[static_cast<std::size_t>(c.idx())]) {
                 in_region[static_cast<std::size_t>(c.idx())] = 1;
                 frontier.push_back(c);
             }
-        }
+        if (options.local_threshold > 0.0)
+            for (Cell c : mesh.cells()) {
+                if (in_region[static_cast<std::size_t>(c.idx())]) continue;
+                const auto p = mesh.cell_points(c);
+                const double sj = hex_scaled_jacobian(p);
+                // Inverted, degenerate (Verdict's 1e30 sentinel) or below the threshold.
+                if (hex_jacobian(p) <= 0.0 || !(sj <= 1.0 + 1e-9) || sj < options.local_threshold) {
+                    in_region[static_cast<std::size_t>(c.idx())] = 1;
+                    frontier.push_back(c);
+                }
+            }
         for (int ring = 0; ring < options.rings && !frontier.empty(); ++ring) {
             std::vector<Cell> next;
             for (Cell c : frontier)
@@ -354,6 +361,7 @@ private:
         std::nth_element(sj.begin(), sj.begin() + static_cast<std::ptrdiff_t>(k), sj.end());
         OptimizeOptions local = options_;
         local.local_threshold = std::max(sj[k], before.min_scaled_jacobian + 1e-3);
+        local.local_cells.clear();
         local.rings = 1;
         const VertexConstraints held = held_constraints(objective);
         Selection sel = select(mesh_, held, local);

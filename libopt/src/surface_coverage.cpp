@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -107,6 +108,39 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
     for (std::size_t i = 0; i < ties.size(); ++i)
         if (keep[i]) ties[n++] = ties[i];
     ties.resize(n);
+
+    // A vertex let off the surface but kept covering: the sample ties pull only the points of its
+    // quads closest to the samples, so its corner could bulge off the surface unseen (the other
+    // side of the Hausdorff distance). It is tied too, to its own closest point of the surface,
+    // with a quarter of its quads' areas, if that point lies within `reach` and faces the way its
+    // quads do (in a thin part, not the other side's).
+    if (const TriangleSurface* surface = constraints.surface()) {
+        std::vector<double> loose_area(mesh.vertex_slots(), 0.0);
+        std::vector<Vec3> loose_normal(mesh.vertex_slots());
+        for (const auto& q : quads) {
+            const Vec3 p0 = points[static_cast<std::size_t>(q[0].idx())], p1 = points[static_cast<std::size_t>(q[1].idx())],
+                       p2 = points[static_cast<std::size_t>(q[2].idx())], p3 = points[static_cast<std::size_t>(q[3].idx())];
+            const Vec3 n = cross(p2 - p0, p3 - p1);  // twice the area, along the quad's outward normal
+            for (Vertex v : q)
+                if (constraints.role(v) == VertexRole::free && constraints.keeps_covering(v)) {
+                    const std::size_t k = static_cast<std::size_t>(v.idx());
+                    loose_area[k] += 0.125 * length(n);
+                    loose_normal[k] = loose_normal[k] + n;
+                }
+        }
+        for (std::size_t slot = 0; slot < loose_area.size(); ++slot) {
+            if (!(loose_area[slot] > 0.0)) continue;
+            const SurfacePoint c = surface->closest(points[slot]);
+            if (c.triangle < 0 || !(c.distance <= reach) || !(dot(c.normal, loose_normal[slot]) > 0.0)) continue;
+            PlaneTie tie;
+            tie.slots = {static_cast<std::int32_t>(slot), static_cast<std::int32_t>(slot), static_cast<std::int32_t>(slot)};
+            tie.weights = {1.0, 0.0, 0.0};
+            tie.point = c.point;
+            tie.normal = c.normal;
+            tie.area = loose_area[slot];
+            ties.push_back(tie);
+        }
+    }
     return ties;
 }
 

@@ -39,7 +39,10 @@ SurfaceSamples surface_samples(const TriangleSurface& surface);
 /// surface (a third of its triangles' area, halved) and every triangle centre (half its area) is
 /// tied to its closest point on the quads, if that point lies within `reach` and on a triangle
 /// whose normal faces the sample's (a sample on one side of a thin part is not tied to the other
-/// side) and has no free vertex (one let off the surface to untangle is not pulled back to it).
+/// side) and has no free vertex (one let off the surface to untangle is not pulled back to it)
+/// unless that vertex keeps covering (VertexConstraints::keep_covering). Such a vertex, if on a
+/// coverage quad, is also tied itself to its closest point of the surface (slots all its own,
+/// weights 1, 0, 0; a quarter of its quads' areas), so it stays near the surface's tangent plane.
 /// Empty when there are no coverage quads.
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
                                     int threads);

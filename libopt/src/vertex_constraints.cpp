@@ -123,6 +123,7 @@ void VertexConstraints::set_role(Vertex v, VertexRole r, std::span<const std::ar
     ++counts_[role_index(r)];
     roles_[slot(v)] = r;
     curve_of_vertex_[slot(v)] = -1;
+    if (!keep_covering_.empty()) keep_covering_[slot(v)] = 0;
     if (r == VertexRole::curve) {
         // A new row at the end; the vertex's old row, if any, stays as unused storage.
         curve_segments_.insert(curve_segments_.end(), curve_segments.begin(), curve_segments.end());

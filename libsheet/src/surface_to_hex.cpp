@@ -174,8 +174,6 @@ std::vector<Vertex> pin_uncovered(HexMesh& mesh, std::span<const Cell> solid, co
     return pinned;
 }
 
-// Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
-// E = 2F, and chi = 2 - 2 genus per component).
 // `cells` and `rings` layers of the hexes around them (sharing a vertex), sorted.
 std::vector<Cell> grow_by_rings(const HexMesh& mesh, std::vector<Cell> cells, int rings) {
     std::sort(cells.begin(), cells.end());
@@ -192,6 +190,60 @@ std::vector<Cell> grow_by_rings(const HexMesh& mesh, std::vector<Cell> cells, in
     return cells;
 }
 
+// Where the mesh fell short of the surface (a tip, an ear, the crest of a thin part): the hexes
+// of `solid` whose boundary faces hold the point of the mesh closest to a point of the surface (a
+// vertex or a triangle centre) that lies outside the mesh and farther than `reach` from it, and
+// the largest such distance of any point outside.
+struct ShortOfTheSurface {
+    std::vector<Cell> cells;
+    double farthest = 0.0;
+};
+
+ShortOfTheSurface short_of_the_surface(const HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double reach) {
+    const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
+    if (boundary.quads.empty()) return {};
+    std::vector<Vec3> points(mesh.vertex_slots());
+    for (Vertex v : mesh.vertices()) points[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+    std::vector<std::array<std::int32_t, 3>> triangles;
+    triangles.reserve(2 * boundary.quads.size());
+    for (HalfFace h : boundary.quads) {
+        const auto q = mesh.halfface_vertices(h);
+        triangles.push_back({q[0].idx(), q[1].idx(), q[2].idx()});
+        triangles.push_back({q[0].idx(), q[2].idx(), q[3].idx()});
+    }
+    auto faces = TriangleSurface::from_triangles(std::move(points), std::move(triangles));
+    if (!faces) return {};
+    const auto surface_points = surface.points();
+    const auto surface_triangles = surface.triangles();
+    const std::size_t samples = surface_points.size() + surface_triangles.size();
+    std::vector<double> distance(samples, 0.0);
+    std::vector<std::int32_t> quad_of(samples, -1);  // the quad short of the sample, if any
+    tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t i) {
+        Vec3 s;
+        if (i < surface_points.size()) {
+            s = surface_points[i];
+        } else {
+            const auto& t = surface_triangles[i - surface_points.size()];
+            s = (surface_points[static_cast<std::size_t>(t[0])] + surface_points[static_cast<std::size_t>(t[1])] +
+                 surface_points[static_cast<std::size_t>(t[2])]) / 3.0;
+        }
+        const SurfacePoint q = faces->closest(s);
+        if (q.triangle < 0 || !(dot(q.normal, s - q.point) > 0.0)) return;
+        distance[i] = q.distance;
+        if (q.distance > reach) quad_of[i] = q.triangle / 2;
+    });
+    std::vector<std::uint8_t> short_quad(boundary.quads.size(), 0);
+    for (std::int32_t q : quad_of)
+        if (q >= 0) short_quad[static_cast<std::size_t>(q)] = 1;
+    ShortOfTheSurface out;
+    for (std::size_t i = 0; i < short_quad.size(); ++i)
+        if (short_quad[i]) out.cells.push_back(mesh.halfface_cell(boundary.quads[i]));
+    for (double d : distance) out.farthest = std::max(out.farthest, d);
+    return out;
+}
+
+// Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
+// E = 2F, and chi = 2 - 2 genus per component).
 std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<const Cell> solid) {
     const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
     std::unordered_map<std::int32_t, std::int32_t> parent;
@@ -518,43 +570,101 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             add(*summary);
             say("optimize: the whole mesh again: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
         }
-        if (options.quality_floor > 0.0 && summary->still_inverted.empty()) {
-            // The hexes still below the floor are held by the surface: where it curves within a
-            // cell, a boundary face on it cannot be square. Their surface nodes leave the surface
-            // but stay tied to the samples they cover (so they may even come closer to a tip than
-            // the projection let them), one more ring of hexes each time.
-            for (int ring = 0; ring < 3; ++ring) {
-                std::vector<Cell> poor;
-                for (Cell c : mesh.cells())
-                    if (hex_scaled_jacobian(mesh.cell_points(c)) < options.quality_floor) poor.push_back(c);
-                if (poor.empty()) break;
-                const double min_before = summary->after.min_scaled_jacobian;
-                std::size_t loosened = 0;
-                for (Cell c : grow_by_rings(mesh, std::move(poor), ring))
+        if ((options.quality_floor > 0.0 || options.loosen_reach > 0.0) && summary->still_inverted.empty()) {
+            // Two kinds of hexes are held by the surface: those still below the quality floor
+            // (where the surface curves within a cell, a boundary face on it cannot be square) and
+            // those where the mesh fell short of the surface (at a tip the projection fights the
+            // coverage ties). Their surface nodes leave the surface but stay tied to it (to the
+            // samples their quads cover, and each to its closest point), one more ring of hexes
+            // each round, and the region (with the hexes below the floor) is optimised again. A
+            // quality step is kept if the minimum does not drop (the optimiser's rule: else the
+            // optimiser keeps its input, and the nodes stay loose); a step for the hexes short of
+            // the surface only if it leaves the mesh no farther short than before anywhere: else it
+            // is undone and no more such steps are made.
+            const double reach = options.loosen_reach > 0.0 ? options.loosen_reach * report.size : std::numeric_limits<double>::infinity();
+            bool reach_steps = options.loosen_reach > 0.0;
+            std::size_t floor_loosened = 0, reach_loosened = 0;
+            auto loosen = [&](std::vector<Cell> seeds, int ring) {
+                std::vector<Vertex> loosened;
+                for (Cell c : grow_by_rings(mesh, std::move(seeds), ring))
                     for (Vertex v : mesh.cell_vertices(c))
                         if (constraints->role(v) == VertexRole::surface) {
                             constraints->set_role(v, VertexRole::free);
                             constraints->keep_covering(v);
-                            ++loosened;
+                            loosened.push_back(v);
                         }
-                report.loosened_nodes += loosened;
+                return loosened;
+            };
+            auto optimize_around = [&](std::vector<Cell> local_cells) -> Status {
                 OptimizeOptions local = optimizer;
                 local.time_limit_seconds = remaining();
                 local.local_threshold = options.quality_floor;
+                local.local_cells = std::move(local_cells);
                 local.rings = 2;
                 summary = optimize(mesh, *constraints, local);
                 if (!summary) return summary.error();
-                add(*summary);
-                say("optimize: " + count_text(loosened) + " surface nodes of the hexes below " + std::to_string(options.quality_floor) +
-                    " let off the surface: min scaled Jacobian " + std::to_string(min_before) + " -> " +
-                    std::to_string(summary->after.min_scaled_jacobian));
+                return Ok{};
+            };
+            for (int ring = 0; ring < 3; ++ring) {
+                if (limit > 0 && total.total_seconds >= limit) break;
+                std::vector<Cell> poor;
+                if (options.quality_floor > 0.0)
+                    for (Cell c : mesh.cells())
+                        if (hex_scaled_jacobian(mesh.cell_points(c)) < options.quality_floor) poor.push_back(c);
+                const bool any_poor = !poor.empty();
+                if (any_poor) {
+                    const double min_before = summary->after.min_scaled_jacobian;
+                    const std::vector<Vertex> loosened = loosen(std::move(poor), ring);
+                    if (!loosened.empty()) {
+                        if (Status s = optimize_around({}); !s) return s.error();
+                        add(*summary);
+                        floor_loosened += loosened.size();
+                        say("optimize: " + count_text(loosened.size()) + " surface nodes of the hexes below " + std::to_string(options.quality_floor) +
+                            " let off the surface: min scaled Jacobian " + std::to_string(min_before) + " -> " +
+                            std::to_string(summary->after.min_scaled_jacobian));
+                    }
+                }
+                bool any_short = false;
+                if (reach_steps) {
+                    const ShortOfTheSurface before = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach);
+                    any_short = !before.cells.empty();
+                    std::vector<Vec3> positions_before(mesh.vertex_slots());
+                    for (Vertex v : mesh.vertices()) positions_before[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+                    const std::vector<Vertex> loosened = any_short ? loosen(before.cells, ring) : std::vector<Vertex>{};
+                    if (!loosened.empty()) {
+                        const OptimizeSummary summary_before = *summary;
+                        if (Status s = optimize_around(before.cells); !s) return s.error();
+                        const double farthest = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach).farthest;
+                        const std::string cells_text = std::to_string(farthest / report.size) + " cells short of the surface at most (" +
+                                                       std::to_string(before.farthest / report.size) + " before)";
+                        if (farthest > before.farthest) {
+                            for (Vertex v : mesh.vertices()) mesh.set_position(v, positions_before[static_cast<std::size_t>(v.idx())]);
+                            for (Vertex v : loosened) constraints->set_role(v, VertexRole::surface);
+                            total.total_seconds += summary->total_seconds;  // spent, for the time limit
+                            summary = summary_before;
+                            reach_steps = false;
+                            say("optimize: letting " + count_text(loosened.size()) + " surface nodes short of the surface off it left the mesh " +
+                                cells_text + ": undone");
+                        } else {
+                            add(*summary);
+                            reach_loosened += loosened.size();
+                            say("optimize: " + count_text(loosened.size()) + " surface nodes short of the surface let off it: " + cells_text +
+                                ", min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+                        }
+                    }
+                }
+                if (!any_poor && !any_short) break;
             }
+            report.loosened_nodes = floor_loosened + reach_loosened;
+            if (floor_loosened > 0)
+                report.notes.push_back(count_text(floor_loosened) + " surface nodes were let off the surface, still tied to it, to lift the hexes below " +
+                                       std::to_string(options.quality_floor));
+            if (reach_loosened > 0)
+                report.notes.push_back(count_text(reach_loosened) + " surface nodes were let off the surface, still tied to it, where the mesh fell " +
+                                       "more than " + std::to_string(options.loosen_reach) + " cells short of it");
         }
         if (report.released_nodes > 0)
             report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");
-        if (report.loosened_nodes > 0)
-            report.notes.push_back(count_text(report.loosened_nodes) + " surface nodes were let off the surface, still tied to it, to lift the hexes below " +
-                                   std::to_string(options.quality_floor));
         report.optimizer = std::move(total);
         report.stages.push_back(clock_optimize.finish(report.optimizer->termination));
         say("optimize: " + report.optimizer->termination + ", " + count_text(report.optimizer->after.inverted) + " inverted, min scaled Jacobian " +
@@ -564,7 +674,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- volume ---
     if (options.correct_volume) {
         detail::StageClock clock_volume("volume");
-        const detail::VolumeCorrection vc = detail::correct_volume(mesh, cells_where_material(mesh, 1), *surface, std::abs(enclosed_volume(*surface)));
+        const detail::VolumeCorrection vc = detail::correct_volume(mesh, cells_where_material(mesh, 1), *surface, std::abs(enclosed_volume(*surface)),
+                                                                options.quality_floor);
         if (vc.applied) {
             report.volume_correction_scale = vc.scale;
             report.volume_correction_offset = vc.max_offset;

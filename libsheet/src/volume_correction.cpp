@@ -12,7 +12,8 @@
 
 namespace hexsheet::detail {
 
-VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double target_volume) {
+VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double target_volume,
+                                double quality_floor) {
     VolumeCorrection out;
     out.volume_before = out.volume_after = hex_mesh_volume(mesh, solid);
     const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
@@ -86,8 +87,11 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
         if (before <= 0)
             for (Vertex v : mesh.cell_vertices(Cell(c)))
                 if (const auto it = index_of.find(v.idx()); it != index_of.end()) active[it->second] = 0;
-    // Secant steps on volume(scale), nearly linear; then nodes whose hexes lose more than 0.05 of
-    // scaled Jacobian (or fall below zero) stay where they were and the others make up for them.
+    // A hex may lose at most 0.05 of scaled Jacobian, never fall below zero, and never below the
+    // quality floor (nor at all if it was below it already).
+    auto worse = [quality_floor](double now, double before) { return now <= 0 || now < before - 0.05 || now < std::min(before, quality_floor); };
+    // Secant steps on volume(scale), nearly linear; then nodes of hexes that got worse so stay
+    // where they were and the others make up for them.
     // The scale stays in [0, 3]: no node leaves the band of three times its (clamped) gap.
     double scale = 0.0, volume = out.volume_before;
     for (int round = 0; round < 6; ++round) {
@@ -105,7 +109,7 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
             if (!active[i]) continue;
             for (Cell c : mesh.vertex_cells(moved[i])) {
                 const double now = sj_of(c), before = sj_before[c.idx()];
-                if (before > 0 && (now <= 0 || now < before - 0.05)) {
+                if (before > 0 && worse(now, before)) {
                     active[i] = 0;
                     ++dropped;
                     break;
@@ -115,15 +119,15 @@ VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, cons
         if (dropped == 0) break;
         volume = apply(scale);
     }
-    // Whatever the rounds left, no hex may end inverted or 0.05 worse: drop the nodes of any such
-    // hex (at this scale) until none is.
+    // Whatever the rounds left, no hex may end worse so: drop the nodes of any such hex (at this
+    // scale) until none is.
     bool valid = false;
     for (int pass = 0; pass < 20 && !valid; ++pass) {
         valid = true;
         for (auto& [c, before] : sj_before) {
             if (before <= 0) continue;
             const double now = sj_of(Cell(c));
-            if (now > 0 && now >= before - 0.05) continue;
+            if (!worse(now, before)) continue;
             valid = false;
             for (Vertex v : mesh.cell_vertices(Cell(c)))
                 if (const auto it = index_of.find(v.idx()); it != index_of.end()) active[it->second] = 0;

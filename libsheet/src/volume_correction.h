@@ -25,9 +25,10 @@ struct VolumeCorrection {
 /// its normal by `scale` times the mean signed gap between its boundary quads' centres and the
 /// surface (gaps clamped to a tenth of a quad's side; one scale for all, in [0, 3], by secant
 /// steps). Nodes of hexes already inverted or degenerate stay, and so does every node one of whose
-/// hexes would lose more than 0.05 of scaled Jacobian (the others make up for them). Nothing moves
-/// if the gaps cannot explain the difference. Cost: one closest-point query per boundary quad plus
-/// a few volume sums.
-VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double target_volume);
+/// hexes would lose more than 0.05 of scaled Jacobian or fall below min(its scaled Jacobian before,
+/// quality_floor) (the others make up for them). Nothing moves if the gaps cannot explain the
+/// difference. Cost: one closest-point query per boundary quad plus a few volume sums.
+VolumeCorrection correct_volume(HexMesh& mesh, std::span<const Cell> solid, const TriangleSurface& surface, double target_volume,
+                                double quality_floor = 0.0);
 
 }  // namespace hexsheet::detail

@@ -441,6 +441,39 @@ TEST(OptimizeLocal, OnlyTheBadRegionMoves) {
     EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
 }
 
+TEST(OptimizeLocal, OnlyAroundTheGivenHexes) {
+    // Two interior vertices pushed; the given hexes are those around the first one only, no
+    // threshold, no ring: only their vertices move, and the second distortion stays.
+    const int n = 8;
+    HexMesh mesh = make_grid(n, n, n);
+    const double h = 1.0 / n;
+    auto vertex_at = [n](int i, int j, int k) { return Vertex(i + (n + 1) * (j + (n + 1) * k)); };
+    const Vertex first = vertex_at(2, 2, 2), second = vertex_at(6, 6, 6);
+    mesh.set_position(first, mesh.position(first) + Vec3{0.4 * h, 0.3 * h, 0.2 * h});
+    mesh.set_position(second, mesh.position(second) + Vec3{0.4 * h, 0.3 * h, 0.2 * h});
+    OptimizeOptions options;
+    options.local_cells.assign(mesh.vertex_cells(first).begin(), mesh.vertex_cells(first).end());
+    ASSERT_EQ(options.local_cells.size(), 8u);
+    options.local_cells.push_back(Cell(100000));  // not live: ignored
+    options.rings = 0;
+    std::set<int> may_move;
+    for (Cell c : mesh.vertex_cells(first))
+        for (Vertex w : mesh.cell_vertices(c)) may_move.insert(w.idx());
+    const std::vector<Vec3> before = positions(mesh);
+    auto r = optimize(mesh, fixed_boundary(mesh), options);
+    ASSERT_TRUE(r) << r.error().message;
+    std::size_t i = 0;
+    for (Vertex v : mesh.vertices()) {
+        if (!may_move.count(v.idx())) {
+            EXPECT_TRUE(same_bits(mesh.position(v), before[i])) << "vertex " << v.idx() << " moved";
+        }
+        ++i;
+    }
+    EXPECT_FALSE(same_bits(mesh.position(first), before[static_cast<std::size_t>(first.idx())]));
+    EXPECT_TRUE(same_bits(mesh.position(second), before[static_cast<std::size_t>(second.idx())]));
+    EXPECT_EQ(r->optimized_cells, 64u);  // every hex touching one of the 27 vertices that move
+}
+
 // ---- never worse ----
 
 TEST(OptimizeNeverWorse, RegularGridStaysPut) {

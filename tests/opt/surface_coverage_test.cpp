@@ -205,16 +205,38 @@ TEST(SurfaceCoverage, NoTieToAVertexLetOffTheSurfaceUnlessKeptCovering) {
     EXPECT_LT(ties.size(), 6u);
     for (const auto& t : ties)
         for (std::int32_t s : t.slots) EXPECT_NE(s, centre.idx());
-    // Let off the surface for quality instead (kept covering): tied as before, the centre too.
+    // Let off the surface for quality instead (kept covering): the six samples tied as before, the
+    // centre among their slots, and the centre itself tied to its closest point of the plate with
+    // a quarter of its four unit quads' areas.
     EXPECT_FALSE(c.keeps_covering(centre));
     c.keep_covering(centre);
     EXPECT_TRUE(c.keeps_covering(centre));
     const auto kept = opt_detail::coverage_ties(mesh, c, 3.0, 1);
-    ASSERT_EQ(kept.size(), 6u);
-    bool centre_tied = false;
-    for (const auto& t : kept)
-        for (std::int32_t s : t.slots) centre_tied = centre_tied || s == centre.idx();
-    EXPECT_TRUE(centre_tied);
+    ASSERT_EQ(kept.size(), 7u);
+    bool centre_in_a_sample_tie = false;
+    for (std::size_t i = 0; i < 6; ++i)
+        for (std::int32_t s : kept[i].slots) centre_in_a_sample_tie = centre_in_a_sample_tie || s == centre.idx();
+    EXPECT_TRUE(centre_in_a_sample_tie);
+    const auto& self = kept[6];
+    for (std::int32_t s : self.slots) EXPECT_EQ(s, centre.idx());
+    EXPECT_EQ(self.weights[0], 1.0);
+    EXPECT_NEAR(length(self.point - Vec3{1, 1, 2.5}), 0.0, 1e-12);
+    EXPECT_NEAR(self.normal.z, 1.0, 1e-12);
+    EXPECT_NEAR(self.area, 1.0, 1e-12);
+    EXPECT_FALSE(self.outside);
+    // Its term and gradient: the centre 0.5 below its tie's plane, 0.3 beyond the tolerance.
+    std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
+    opt_detail::HexObjective objective(mesh, std::vector<Cell>(mesh.cells().begin(), mesh.cells().end()), movable, {}, 1);
+    const std::vector<double> x = objective.variables();
+    objective.set_plane_ties({self}, 3.0, 0.2);
+    EXPECT_NEAR(objective_at(objective, x), 1.0 + 3.0 * 1.0 * 0.09 / 72.0, 1e-12);
+    std::vector<std::size_t> all(x.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+    expect_gradient_matches(objective, x, all);
+    // Back on the surface: the flag is cleared with the role, and the self tie goes.
+    c.set_role(centre, VertexRole::surface);
+    EXPECT_FALSE(c.keeps_covering(centre));
+    EXPECT_EQ(opt_detail::coverage_ties(mesh, c, 3.0, 1).size(), 6u);
     EXPECT_THROW(c.keep_covering(Vertex(999)), std::invalid_argument);
 }
 

@@ -88,6 +88,7 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     options.target_hexes = 4000;
     options.correct_volume = false;  // so every boundary node stays on the surface,
     options.quality_floor = 0.0;     // and none is let off it for quality
+    options.loosen_reach = 0.0;      // or to reach the surface
     auto result = surface_to_hex(sphere, options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const HexMesh& mesh = result->mesh;
@@ -126,14 +127,20 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
 TEST(SurfaceToHex, QualityFloorLetsTheNodesOfThePoorHexesOffTheSurface) {
     // A floor above the minimum the run reaches without one: the nodes of the hexes below it leave
     // the surface (still tied to it) and the minimum does not drop; without a floor none leaves.
+    // The minima compared are the optimiser's (before the volume correction, which may lower a hex).
     const TriangleSurface sphere = surface_of(cases::icosphere(4, 1.0));
     SurfaceToHexOptions options;
     options.target_hexes = 2000;
     options.quality_floor = 0.0;
+    options.loosen_reach = 0.0;
+    options.correct_volume = false;
+    options.threads = 1;
     auto plain = surface_to_hex(sphere, options);
     ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
     EXPECT_EQ(plain->report.loosened_nodes, 0u);
-    const double plain_min = judge(plain->mesh).min_sj;
+    ASSERT_TRUE(plain->report.optimizer.has_value());
+    const double plain_min = plain->report.optimizer->after.min_scaled_jacobian;
+    EXPECT_NEAR(judge(plain->mesh).min_sj, plain_min, 1e-12);
     options.quality_floor = std::min(plain_min + 0.1, 0.95);
     auto floored = surface_to_hex(sphere, options);
     ASSERT_TRUE(static_cast<bool>(floored)) << floored.error().message;
@@ -141,11 +148,38 @@ TEST(SurfaceToHex, QualityFloorLetsTheNodesOfThePoorHexesOffTheSurface) {
     const Judged j = judge(floored->mesh);
     EXPECT_EQ(j.inverted, 0u);
     EXPECT_GT(floored->report.loosened_nodes, 0u);
-    EXPECT_GE(j.min_sj, plain_min - 1e-9);
+    EXPECT_GT(j.min_sj, plain_min);
     EXPECT_LT(floored->report.fidelity.hausdorff_relative(), 0.015);
     EXPECT_LT(std::abs(floored->report.fidelity.volume_change), 0.005);
     const auto& notes = floored->report.notes;
     EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return n.find("still tied to it") != std::string::npos; }));
+}
+
+TEST(SurfaceToHex, NodesShortOfASpikeAreLetOffTheSurface) {
+    // A sphere with one vertex pulled out to a spike 0.6 long and about a cell wide: the hexes end
+    // more than a cell short of its tip. With the loosening, nodes there leave the surface (the
+    // quality floor off, so it is only this) and the mesh ends closer to the tip.
+    cases::TriangleArrays spiky = cases::icosphere(3, 1.0);
+    spiky.points[0] = spiky.points[0] * 1.6;
+    const TriangleSurface surface = surface_of(spiky);
+    SurfaceToHexOptions options;
+    options.target_hexes = 2000;
+    options.quality_floor = 0.0;
+    options.correct_volume = false;
+    options.threads = 1;
+    options.loosen_reach = 0.0;
+    auto plain = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
+    EXPECT_EQ(plain->report.loosened_nodes, 0u);
+    const double h = plain->report.size;
+    ASSERT_GT(plain->report.fidelity.surface_to_mesh, 1.0 * h);  // the case holds: the mesh falls short
+    options.loosen_reach = 1.0;
+    auto loosened = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(loosened)) << loosened.error().message;
+    test::expect_valid(loosened->mesh, "spiky sphere");
+    EXPECT_EQ(judge(loosened->mesh).inverted, 0u);
+    EXPECT_GT(loosened->report.loosened_nodes, 0u);
+    EXPECT_LT(loosened->report.fidelity.surface_to_mesh, plain->report.fidelity.surface_to_mesh);
 }
 
 TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
@@ -155,6 +189,8 @@ TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
     for (const auto& t : arrays.triangles) enclosed += triple_product(arrays.points[t[0]], arrays.points[t[1]], arrays.points[t[2]]) / 6.0;
     SurfaceToHexOptions options;
     options.target_hexes = 4000;
+    options.quality_floor = 0.0;  // no node let off the surface but by the volume correction
+    options.loosen_reach = 0.0;
     auto result = surface_to_hex(surface_of(arrays), options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const Judged j = judge(result->mesh);
@@ -197,7 +233,9 @@ TEST(SurfaceToHex, TorusKeepsItsGenus) {
     const TriangleSurface t = surface_of(cases::torus(1.0, 0.4, 96, 48));
     SurfaceToHexOptions options;
     options.target_hexes = 5000;
-    options.correct_volume = false;
+    options.correct_volume = false;  // every boundary node stays on the torus
+    options.quality_floor = 0.0;
+    options.loosen_reach = 0.0;
     auto result = surface_to_hex(t, options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     test::expect_valid(result->mesh, "torus");

@@ -78,7 +78,7 @@ TEST(HexsheetMeshCli, QualityFloorReachesTheLibrary) {
     write_sphere_off(dir / "sphere.off", 2.0);
     auto loosened = [&](const std::string& floor) {
         CommandResult r = run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "sphere.vtu").string() +
-                              " --cells 1500 --json --quality-floor " + floor);
+                              " --cells 1500 --json --loosen-reach 0 --quality-floor " + floor);
         EXPECT_EQ(r.status, 0) << r.out;
         auto j = nlohmann::json::parse(r.out, nullptr, false);
         EXPECT_FALSE(j.is_discarded()) << r.out;
@@ -88,6 +88,7 @@ TEST(HexsheetMeshCli, QualityFloorReachesTheLibrary) {
     EXPECT_EQ(loosened("0"), 0);
     EXPECT_GT(loosened("0.95"), 0);  // every hex of a sphere is below 0.95
     EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --quality-floor -1").status, 0);
+    EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --loosen-reach -1").status, 0);
 }
 
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {

@@ -66,9 +66,13 @@ struct OptimizeOptions {
     /// Threads for evaluation and Ceres (0: all hardware threads).
     int threads = 0;
     /// Local (spot) mode: when > 0, only hexes whose scaled Jacobian is below this, and `rings`
-    /// layers of hexes around them, have their vertices moved. 0 optimises the whole mesh.
+    /// layers of hexes around them, have their vertices moved. 0 (and no local_cells) optimises
+    /// the whole mesh.
     double local_threshold = 0.0;
     int rings = 2;
+    /// Local mode also (or, with local_threshold 0, only) around these hexes: they and `rings`
+    /// layers around them have their vertices moved. Handles that are not live are ignored.
+    std::vector<Cell> local_cells;
     /// Optional per-cell target Jacobian W (row-major 3x3, indexed by cell slot): the terms judge
     /// A W^-1 instead of A, so W is the shape a corner should have. Empty: the unit cube.
     std::vector<std::array<double, 9>> targets;

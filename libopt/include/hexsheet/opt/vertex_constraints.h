@@ -109,10 +109,14 @@ public:
     double coverage_tolerance() const { return coverage_tolerance_; }
     double coverage_reach() const { return coverage_reach_; }
     /// Keeps the coverage ties on a free vertex: a surface vertex let off the surface for quality
-    /// stays tied to the samples it covers (free vertices are otherwise never tied: they were
-    /// freed to untangle). Throws std::invalid_argument for a vertex that was not live.
+    /// or to reach a tip stays tied to the samples its quads cover, and is tied itself to its
+    /// closest surface point by the same plane term (free vertices are otherwise never tied: they
+    /// were freed to untangle). set_role clears it. The trust-region solver ignores ties, so there
+    /// such a vertex is simply free. Throws std::invalid_argument for a vertex that was not live.
     void keep_covering(Vertex v);
-    bool keeps_covering(Vertex v) const { return !keep_covering_.empty() && keep_covering_[static_cast<std::size_t>(v.idx())] != 0; }
+    bool keeps_covering(Vertex v) const {
+        return v.is_valid() && static_cast<std::size_t>(v.idx()) < keep_covering_.size() && keep_covering_[static_cast<std::size_t>(v.idx())] != 0;
+    }
     const Vec3& anchor(Vertex v) const { return anchors_[static_cast<std::size_t>(v.idx())]; }
 
 private:

@@ -97,10 +97,17 @@ struct SurfaceToHexOptions {
     /// inverted after them get the surface nodes around them released (up to four growing rings).
     /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
-    /// After optimising, hexes whose scaled Jacobian is still below this floor have the surface
-    /// nodes of their boundary faces let off the surface (up to three growing rings) and are
-    /// optimised locally again (each run is kept only if the minimum does not drop). 0: never.
-    double quality_floor = 0.3;
+    /// After optimising, hexes whose scaled Jacobian is still below this floor have their surface
+    /// nodes let off the surface, still tied to it (to the samples their faces cover, and each to
+    /// its closest surface point), and are optimised locally again; up to three rounds, one more
+    /// ring of hexes each; a round is kept if the minimum does not drop. The volume correction
+    /// after it lowers no hex below the floor (nor one already below it). 0: never.
+    double quality_floor = 0.4;
+    /// The same for the hexes where the mesh fell short of the surface: whose boundary faces hold
+    /// the closest point to a point of the surface (a vertex or a triangle centre) outside the mesh
+    /// and more than this many cells from it. Such a round is undone, and ends these rounds, if it
+    /// leaves the mesh farther short of the surface anywhere than before. 0: never.
+    double loosen_reach = 1.0;
     /// After optimising, move the boundary nodes along their normals by a common share of the gap
     /// between their faces and the surface so the volume matches the surface's (the faces are chords
     /// of a curved surface: without this a convex model loses about the mean sagitta times its area).
@@ -144,7 +151,7 @@ struct SurfaceToHexReport {
     double volume_correction_scale = 0.0;  ///< share of the face gaps the boundary nodes moved by (0: not applied)
     double volume_correction_offset = 0.0; ///< the largest such move
     std::size_t released_nodes = 0;  ///< surface nodes let off the surface to untangle (see the optimize stage)
-    std::size_t loosened_nodes = 0;  ///< surface nodes let off the surface, still tied to it, for the quality floor
+    std::size_t loosened_nodes = 0;  ///< surface nodes let off the surface, still tied to it, for the quality floor or the loosen reach
     std::optional<OptimizeSummary> optimizer;
     std::vector<StageReport> stages;
     double total_seconds = 0.0;
