@@ -12,14 +12,15 @@
 namespace hexsheet_cli_test {
 namespace {
 
-// A UV sphere of radius r: poles plus rings, counter-clockwise seen from outside (or reversed).
-void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false) {
+// A UV sphere of radius r: poles plus rings, counter-clockwise seen from outside (or reversed);
+// the north pole at `pole` r (above 1: a spike).
+void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false, double pole = 1.0) {
     const int rings = 24, segments = 48;
     std::ofstream off(path);
     const int points = 2 + (rings - 1) * segments;
     const int triangles = 2 * segments * (rings - 1);
     off << "OFF\n" << points << " " << triangles << " 0\n";
-    off << 0 << " " << 0 << " " << r << "\n";
+    off << 0 << " " << 0 << " " << pole * r << "\n";
     for (int i = 1; i < rings; ++i)
         for (int j = 0; j < segments; ++j) {
             const double t = std::numbers::pi * i / rings, p = 2 * std::numbers::pi * j / segments;
@@ -89,6 +90,25 @@ TEST(HexsheetMeshCli, QualityFloorReachesTheLibrary) {
     EXPECT_GT(loosened("0.95"), 0);  // every hex of a sphere is below 0.95
     EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --quality-floor -1").status, 0);
     EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --loosen-reach -1").status, 0);
+}
+
+TEST(HexsheetMeshCli, LoosenReachReachesTheLibrary) {
+    // A sphere with a spike narrower than a cell: the mesh ends about 0.8 cells short of its tip,
+    // so with a loosen reach of half a cell (and no quality floor) surface nodes are let off there;
+    // with none, none.
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "spike.off", 2.0, false, 1.6);
+    auto loosened = [&](const std::string& reach) {
+        CommandResult r = run("mesh " + (dir / "spike.off").string() + " -o " + (dir / "spike.vtu").string() +
+                              " --cells 1500 --json --threads 1 --quality-floor 0 --loosen-reach " + reach);
+        EXPECT_EQ(r.status, 0) << r.out;
+        auto j = nlohmann::json::parse(r.out, nullptr, false);
+        EXPECT_FALSE(j.is_discarded()) << r.out;
+        EXPECT_EQ(j.value("inverted", -1), 0);
+        return j.value("loosened_nodes", -1);
+    };
+    EXPECT_EQ(loosened("0"), 0);
+    EXPECT_GT(loosened("0.5"), 0);
 }
 
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {
