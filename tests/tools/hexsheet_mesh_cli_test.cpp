@@ -74,20 +74,24 @@ TEST(HexsheetMeshCli, MeshesASphereAndReportsWhatItWrote) {
     EXPECT_NE(text.find("Name=\"scaled_jacobian\""), std::string::npos);
 }
 
+// `hexsheet mesh SURFACE --cells 1500 --json` with `options`: the loosened nodes it reports (-1
+// if none), after checking that it ran and left no hex inverted.
+int loosened_nodes(const std::filesystem::path& surface, const std::string& options) {
+    const auto out = std::filesystem::path(surface).replace_extension(".vtu");
+    CommandResult r = run("mesh " + surface.string() + " -o " + out.string() + " --cells 1500 --json " + options);
+    EXPECT_EQ(r.status, 0) << r.out;
+    auto j = nlohmann::json::parse(r.out, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << r.out;
+    EXPECT_EQ(j.value("inverted", -1), 0);
+    return j.value("loosened_nodes", -1);
+}
+
 TEST(HexsheetMeshCli, QualityFloorReachesTheLibrary) {
     const auto dir = temp_dir();
     write_sphere_off(dir / "sphere.off", 2.0);
-    auto loosened = [&](const std::string& floor) {
-        CommandResult r = run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "sphere.vtu").string() +
-                              " --cells 1500 --json --loosen-reach 0 --quality-floor " + floor);
-        EXPECT_EQ(r.status, 0) << r.out;
-        auto j = nlohmann::json::parse(r.out, nullptr, false);
-        EXPECT_FALSE(j.is_discarded()) << r.out;
-        EXPECT_EQ(j.value("inverted", -1), 0);
-        return j.value("loosened_nodes", -1);
-    };
-    EXPECT_EQ(loosened("0"), 0);
-    EXPECT_GT(loosened("0.95"), 0);  // every hex of a sphere is below 0.95
+    const auto surface = dir / "sphere.off";
+    EXPECT_EQ(loosened_nodes(surface, "--loosen-reach 0 --quality-floor 0"), 0);
+    EXPECT_GT(loosened_nodes(surface, "--loosen-reach 0 --quality-floor 0.95"), 0);  // every hex of a sphere is below 0.95
     EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --quality-floor -1").status, 0);
     EXPECT_NE(run("mesh " + (dir / "sphere.off").string() + " -o " + (dir / "x.vtu").string() + " --loosen-reach -1").status, 0);
 }
@@ -98,17 +102,8 @@ TEST(HexsheetMeshCli, LoosenReachReachesTheLibrary) {
     // with none, none.
     const auto dir = temp_dir();
     write_sphere_off(dir / "spike.off", 2.0, false, 1.6);
-    auto loosened = [&](const std::string& reach) {
-        CommandResult r = run("mesh " + (dir / "spike.off").string() + " -o " + (dir / "spike.vtu").string() +
-                              " --cells 1500 --json --threads 1 --quality-floor 0 --loosen-reach " + reach);
-        EXPECT_EQ(r.status, 0) << r.out;
-        auto j = nlohmann::json::parse(r.out, nullptr, false);
-        EXPECT_FALSE(j.is_discarded()) << r.out;
-        EXPECT_EQ(j.value("inverted", -1), 0);
-        return j.value("loosened_nodes", -1);
-    };
-    EXPECT_EQ(loosened("0"), 0);
-    EXPECT_GT(loosened("0.5"), 0);
+    EXPECT_EQ(loosened_nodes(dir / "spike.off", "--threads 1 --quality-floor 0 --loosen-reach 0"), 0);
+    EXPECT_GT(loosened_nodes(dir / "spike.off", "--threads 1 --quality-floor 0 --loosen-reach 0.5"), 0);
 }
 
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {
