@@ -46,6 +46,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"notes", r.notes},
         {"size", r.size},
         {"background_hexes", r.background_hexes},
+        {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}}},
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
         {"staircase", {{"bumps_removed", r.bumps_removed}, {"dents_filled", r.dents_filled}}},
@@ -92,7 +93,9 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
     if (d.genus) o << ", genus " << *d.genus;
     o << ", " << d.components << " component(s)" << (r.flipped ? ", flipped (was inside out)" : "") << "\n";
     for (const std::string& n : r.notes) o << "  note       " << n << "\n";
-    o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size) << "; " << r.inside_hexes << " inside, " << r.crossed_hexes
+    o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size);
+    if (r.refined_cells > 0) o << " (" << r.refined_cells << " cubes refined in 27 at thin parts, " << r.transition_cells << " graded)";
+    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes
       << " crossed; " << r.bumps_removed << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, "
       << r.repair_removed << " out\n";
     o << "  result     " << r.hexes << " hexes";
@@ -122,7 +125,7 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach,
+               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin,
                staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
         std::size_t cells = defaults.target_hexes;
@@ -186,6 +189,11 @@ void register_mesh(CLI::App& app) {
                         "to point (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--refine-thin", options->refine_thin,
+                        "Refine the grid in 27 (conformal, graded) around the cells where the solid or a gap is thinner than this many "
+                        "cells, so thin parts get cells of a third (0: a uniform grid; not with --background)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--quality-floor", options->quality_floor,
                         "Hexes still below this scaled Jacobian after optimising get their surface nodes let off the surface (still "
                         "tied to it) and are optimised again (0: never)")
@@ -242,6 +250,7 @@ void register_mesh(CLI::App& app) {
         so.cover_tolerance = options->cover_tolerance;
         so.cover_reach = options->cover_reach;
         so.quality_floor = options->quality_floor;
+        so.refine_thin = options->refine_thin;
         so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <functional>
 #include <limits>
 #include <string>
@@ -23,6 +24,7 @@
 #include "hexsheet/sheet/manifold_repair.h"
 #include "hexsheet/sheet/staircase_smoothing.h"
 #include "hexsheet/sheet/pillow.h"
+#include "hexsheet/sheet/thin_parts.h"
 #include "stage_clock.h"
 #include "volume_correction.h"
 
@@ -53,14 +55,34 @@ std::vector<Cell> cells_where(const HexMesh& mesh, const std::vector<std::uint8_
     return out;
 }
 
+// The mean length of the edges at each vertex (by slot; 0 for a vertex without edges): the local
+// cell size of a background mesh, graded where it is refined.
+std::vector<double> mean_incident_edge_length(const HexMesh& mesh) {
+    std::vector<double> sum(mesh.vertex_slots(), 0.0);
+    std::vector<int> count(mesh.vertex_slots(), 0);
+    for (Edge e : mesh.edges()) {
+        const auto [a, b] = mesh.edge_vertices(e);
+        const double l = length(mesh.position(a) - mesh.position(b));
+        for (Vertex v : {a, b}) {
+            sum[static_cast<std::size_t>(v.idx())] += l;
+            ++count[static_cast<std::size_t>(v.idx())];
+        }
+    }
+    for (std::size_t i = 0; i < sum.size(); ++i)
+        if (count[i] > 0) sum[i] /= count[i];
+    return sum;
+}
+
 // Moves every interface node to its closest point on the surface and its copy in the new sheet
-// (pillow's shrunken node) to `depth` below that point along the surface normal, so the sheet's
-// hexes start with the thickness `depth` wherever the surface is smooth. Where the part is thinner
-// than twice that (the point `depth` below lies nearer than 0.9 depth to a part of the surface
-// facing the other way), the depth is halved, twice at most: the copies of the two sides of a thin
-// part would cross (30k hexes: bunny00's ears, armadillo's fingers).
+// (pillow's shrunken node) to a depth below that point along the surface normal, so the sheet's
+// hexes start with that thickness wherever the surface is smooth: `depth_in_cells` times the
+// background's local cell size at the node (`cell_size`, by vertex slot; the refined parts of an
+// adaptive grid get thinner sheets). Where the part is thinner than twice that (the point below
+// lies nearer than 0.9 depth to a part of the surface facing the other way), the depth is halved,
+// twice at most: the copies of the two sides of a thin part would cross (30k hexes: bunny00's
+// ears, armadillo's fingers).
 void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std::vector<Vertex>& copies, const TriangleSurface& surface,
-                      double depth) {
+                      double depth_in_cells, const std::vector<double>& cell_size) {
     std::vector<Vec3> placed(nodes.size()), below(nodes.size());
     tbb::parallel_for(std::size_t{0}, nodes.size(), [&](std::size_t i) {
         const SurfacePoint q = surface.closest(mesh.position(nodes[i]));
@@ -69,7 +91,7 @@ void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std
             below[i] = mesh.position(copies[i]);
             return;
         }
-        double d = depth;
+        double d = depth_in_cells * cell_size[static_cast<std::size_t>(nodes[i].idx())];
         for (int halving = 0; halving < 2; ++halving) {
             const SurfacePoint other = surface.closest(q.point - q.normal * d);
             if (!(other.distance < 0.9 * d && dot(other.normal, q.normal) < 0.0)) break;
@@ -304,6 +326,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     say("diagnose: " + count_text(diag.triangles) + " triangles, " + (diag.closed() ? "closed" : "open") + ", " +
         (diag.manifold() ? "manifold" : "non-manifold"));
 
+    const WindingNumber winding(surface->points(), surface->triangles());
+
     // --- grid ---
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
@@ -320,19 +344,36 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             const Vec3 e = (diag.box_max - diag.box_min) * (1.0 + grid_options.margin);
             grid_options.size = std::cbrt(e.x * e.y * e.z / static_cast<double>(std::max<std::size_t>(options.target_hexes, 1)));
         }
-        auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options);
-        if (!grid) return grid.error();
-        report.size = grid->size;
-        mesh = std::move(grid->mesh);
-        say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
-            std::to_string(grid->size));
+        if (options.refine_thin > 0.0 && options.keep == KeepSides::inside) {
+            auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding, grid_options, options.refine_thin,
+                                               options.threads, say);
+            if (!adaptive) return adaptive.error();
+            report.size = adaptive->grid.size;
+            if (adaptive->refined) {
+                report.refined_cells = adaptive->refined->refined_cells;
+                report.transition_cells = adaptive->refined->transition_cells;
+                mesh = std::move(adaptive->refined->mesh);
+                say("grid: " + count_text(report.refined_cells) + " cubes split in 27 and " + count_text(report.transition_cells) +
+                    " graded around them, in " + count_text(adaptive->thin.boxes) + " boxes around the " + count_text(adaptive->thin.thin_samples) +
+                    " triangles in parts thinner than " + std::to_string(options.refine_thin) + " cells");
+            } else {
+                mesh = std::move(adaptive->grid.mesh);
+            }
+        } else {
+            auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options);
+            if (!grid) return grid.error();
+            report.size = grid->size;
+            mesh = std::move(grid->mesh);
+            say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
+                std::to_string(grid->size));
+        }
     }
     report.background_hexes = mesh.cell_count();
+    const std::vector<double> local_size = mean_incident_edge_length(mesh);
     report.stages.push_back(clock_grid.finish(count_text(report.background_hexes) + " hexes"));
 
     // --- classify ---
     detail::StageClock clock_classify("classify");
-    const WindingNumber winding(surface->points(), surface->triangles());
     CellClassification classes = classify_cells(mesh, *surface, winding, options.group, options.threads);
     report.crossed_hexes = classes.crossed_count;
     report.inside_hexes = classes.inside_count;
@@ -414,7 +455,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
 
     // --- place ---
     detail::StageClock clock_place("place");
-    place_on_surface(mesh, interface_nodes, inner_copies, *surface, 0.5 * report.size);
+    place_on_surface(mesh, interface_nodes, inner_copies, *surface, 0.5, local_size);
     {
         // Jacobi Laplacian of every node off the surface, the surface nodes held: 20 sweeps take
         // most of the fresh sheets' inverted hexes out (1,970 -> 151 on femur.off at 30k hexes).

@@ -44,6 +44,10 @@ struct SurfaceToHexOptions {
     std::size_t target_hexes = 30000;
     /// Instead of a grid, this hex mesh (copied) is the background.
     const HexMesh* background = nullptr;
+    /// The grid is 3-refined (conformal templates, grid_refinement.h) around the cells holding
+    /// surface where the solid or a gap is thinner than this many cells (mark_thin_parts), so such
+    /// parts get cells of a third. 0: a uniform grid. Not applied to a given background.
+    double refine_thin = 0.0;
     GroupRule group = GroupRule::winding;
     KeepSides keep = KeepSides::inside;
     /// Boundary edges sharper than this (degrees from flat) become feature curves the optimiser
@@ -133,6 +137,8 @@ struct SurfaceToHexReport {
     bool flipped = false;            ///< the surface was inside out and was meshed reversed
     double size = 0.0;               ///< background cell size (mean edge length of a given background)
     std::size_t background_hexes = 0;
+    std::size_t refined_cells = 0;     ///< grid cells split into 27 at thin parts (refine_thin)
+    std::size_t transition_cells = 0;  ///< grid cells graded around them
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
