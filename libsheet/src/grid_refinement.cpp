@@ -239,7 +239,10 @@ RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> ma
                 const RefinementTemplate kind = t.kind[mask];
                 if (kind == RefinementTemplate::full) ++out.refined_cells;
                 if (kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face) ++out.transition_cells;
+                const bool transition = kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face;
+                const std::int32_t cell = static_cast<std::int32_t>(i + nx * (j + ny * k));
                 for (const Hex& h : t.hexes[mask]) {
+                    out.transition_of.push_back(transition ? cell : -1);
                     std::array<Vertex, 8> v;
                     for (int c = 0; c < 8; ++c)
                         v[static_cast<std::size_t>(c)] = vertex(L * i + h[static_cast<std::size_t>(c)][0], L * j + h[static_cast<std::size_t>(c)][1],

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -55,22 +56,18 @@ std::vector<Cell> cells_where(const HexMesh& mesh, const std::vector<std::uint8_
     return out;
 }
 
-// The mean length of the edges at each vertex (by slot; 0 for a vertex without edges): the local
-// cell size of a background mesh, graded where it is refined.
-std::vector<double> mean_incident_edge_length(const HexMesh& mesh) {
-    std::vector<double> sum(mesh.vertex_slots(), 0.0);
-    std::vector<int> count(mesh.vertex_slots(), 0);
+// The length of the shortest edge at each vertex (by slot; 0 for a vertex without edges): the
+// local cell size of a background mesh, the finer side's where it is graded.
+std::vector<double> shortest_incident_edge(const HexMesh& mesh) {
+    std::vector<double> shortest(mesh.vertex_slots(), std::numeric_limits<double>::infinity());
     for (Edge e : mesh.edges()) {
         const auto [a, b] = mesh.edge_vertices(e);
         const double l = length(mesh.position(a) - mesh.position(b));
-        for (Vertex v : {a, b}) {
-            sum[static_cast<std::size_t>(v.idx())] += l;
-            ++count[static_cast<std::size_t>(v.idx())];
-        }
+        for (Vertex v : {a, b}) shortest[static_cast<std::size_t>(v.idx())] = std::min(shortest[static_cast<std::size_t>(v.idx())], l);
     }
-    for (std::size_t i = 0; i < sum.size(); ++i)
-        if (count[i] > 0) sum[i] /= count[i];
-    return sum;
+    for (double& l : shortest)
+        if (!std::isfinite(l)) l = 0.0;
+    return shortest;
 }
 
 // Moves every interface node to its closest point on the surface and its copy in the new sheet
@@ -331,6 +328,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- grid ---
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
+    std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
     if (options.background) {
         mesh = *options.background;
         report.size = mean_edge_length(mesh);
@@ -352,6 +350,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             if (adaptive->refined) {
                 report.refined_cells = adaptive->refined->refined_cells;
                 report.transition_cells = adaptive->refined->transition_cells;
+                transition_of = std::move(adaptive->refined->transition_of);
                 mesh = std::move(adaptive->refined->mesh);
                 say("grid: " + count_text(report.refined_cells) + " cubes split in 27 and " + count_text(report.transition_cells) +
                     " graded around them, in " + count_text(adaptive->thin.boxes) + " boxes around the " + count_text(adaptive->thin.thin_samples) +
@@ -369,12 +368,41 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         }
     }
     report.background_hexes = mesh.cell_count();
-    const std::vector<double> local_size = mean_incident_edge_length(mesh);
+    // The background's cell size at each node: one size for a grid or a given mesh, the shortest
+    // edge at the node where the grid was refined.
+    const std::vector<double> local_size =
+        transition_of.empty() ? std::vector<double>(mesh.vertex_slots(), report.size) : shortest_incident_edge(mesh);
     report.stages.push_back(clock_grid.finish(count_text(report.background_hexes) + " hexes"));
 
     // --- classify ---
     detail::StageClock clock_classify("classify");
     CellClassification classes = classify_cells(mesh, *surface, winding, options.group, options.threads);
+    if (!transition_of.empty()) {
+        // The hexes of one transition template go in or out together, by the share of the
+        // template's volume that is in: the surface then meets the template at its cell's faces
+        // (split into 1, 3, 7 or 9 quads), never at its slanted inner faces, whose quads the
+        // placement would squash onto the surface.
+        std::unordered_map<std::int32_t, std::pair<double, double>> share;  // cell -> (inside volume, volume)
+        for (Cell c : mesh.cells()) {
+            const std::int32_t t = transition_of[static_cast<std::size_t>(c.idx())];
+            if (t < 0) continue;
+            const double v = std::abs(hex_volume(mesh.cell_points(c)));
+            auto& [in, all] = share[t];
+            all += v;
+            if (classes.inside[static_cast<std::size_t>(c.idx())]) in += v;
+        }
+        std::size_t count = 0;
+        for (Cell c : mesh.cells()) {
+            const std::size_t i = static_cast<std::size_t>(c.idx());
+            if (transition_of[i] >= 0) {
+                const auto& [in, all] = share[transition_of[i]];
+                classes.inside[i] = in > 0.5 * all;
+                classes.value[i] = classes.inside[i] ? std::max(classes.value[i], 0.75) : std::min(classes.value[i], 0.25);
+            }
+            count += classes.inside[i];
+        }
+        classes.inside_count = count;
+    }
     report.crossed_hexes = classes.crossed_count;
     report.inside_hexes = classes.inside_count;
     report.stages.push_back(clock_classify.finish(count_text(classes.inside_count) + " inside, " + count_text(classes.crossed_count) + " crossed"));
@@ -388,9 +416,11 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     detail::StageClock clock_repair("repair");
     std::vector<std::uint8_t> inside = classes.inside;
     if (options.staircase_reach > 0.0) {
-        const double reach = options.staircase_reach * report.size;
+        // In cells of the hex's own size where the grid is refined (a third of the grid's: the
+        // one-cell bumps of a refined thin part are that part).
         const StaircaseSmoothingReport smoothing = smooth_staircase(mesh, inside, [&](Cell c) {
             const Vec3 centre = mesh.cell_centre(c);
+            const double reach = options.staircase_reach * (transition_of.empty() ? report.size : std::cbrt(std::abs(hex_volume(mesh.cell_points(c)))));
             return length(surface->closest(centre).point - centre) < reach;
         });
         report.bumps_removed = smoothing.removed;

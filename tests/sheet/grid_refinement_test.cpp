@@ -106,6 +106,9 @@ TEST(GridRefinement, EachTemplateFillsItsCellAndSplitsEachFaceByItsMarks) {
         SCOPED_TRACE("mask " + std::to_string(mask));
         EXPECT_EQ(r.closure_marked, 0u);
         EXPECT_EQ(r.mesh.cell_count(), hexes[static_cast<std::size_t>(kind)]);
+        const bool transition = kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face;
+        ASSERT_EQ(r.transition_of.size(), r.mesh.cell_count());
+        for (std::int32_t t : r.transition_of) EXPECT_EQ(t, transition ? 0 : -1);
         EXPECT_TRUE(check(r.mesh).ok());
         const Measures m = measure(r.mesh, g);
         EXPECT_NEAR(m.volume, 1.0, 1e-12);

@@ -13,20 +13,20 @@ namespace hexsheet_cli_test {
 namespace {
 
 // A UV sphere of radius r: poles plus rings, counter-clockwise seen from outside (or reversed);
-// the north pole at `pole` r (above 1: a spike).
-void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false, double pole = 1.0) {
+// the north pole at `pole` r (above 1: a spike); z scaled by `squash` (below 1: a lens).
+void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false, double pole = 1.0, double squash = 1.0) {
     const int rings = 24, segments = 48;
     std::ofstream off(path);
     const int points = 2 + (rings - 1) * segments;
     const int triangles = 2 * segments * (rings - 1);
     off << "OFF\n" << points << " " << triangles << " 0\n";
-    off << 0 << " " << 0 << " " << pole * r << "\n";
+    off << 0 << " " << 0 << " " << pole * r * squash << "\n";
     for (int i = 1; i < rings; ++i)
         for (int j = 0; j < segments; ++j) {
             const double t = std::numbers::pi * i / rings, p = 2 * std::numbers::pi * j / segments;
-            off << r * std::sin(t) * std::cos(p) << " " << r * std::sin(t) * std::sin(p) << " " << r * std::cos(t) << "\n";
+            off << r * std::sin(t) * std::cos(p) << " " << r * std::sin(t) * std::sin(p) << " " << r * std::cos(t) * squash << "\n";
         }
-    off << 0 << " " << 0 << " " << -r << "\n";
+    off << 0 << " " << 0 << " " << -r * squash << "\n";
     auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
     auto tri = [&](int a, int b, int c) {
         if (inside_out) std::swap(b, c);
@@ -104,6 +104,24 @@ TEST(HexsheetMeshCli, LoosenReachReachesTheLibrary) {
     write_sphere_off(dir / "spike.off", 2.0, false, 1.6);
     EXPECT_EQ(loosened_nodes(dir / "spike.off", "--threads 1 --quality-floor 0 --loosen-reach 0"), 0);
     EXPECT_GT(loosened_nodes(dir / "spike.off", "--threads 1 --quality-floor 0 --loosen-reach 0.5"), 0);
+}
+
+TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
+    // A lens 0.12 thick and 4 wide, thinner than the cells of 1,500 hexes: --refine-thin 1
+    // refines the grid (reported in the JSON); 0, the default, does not; negative is refused.
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "lens.off", 2.0, false, 1.0, 0.03);
+    auto refined_cells = [&](const std::string& options) {
+        CommandResult r = run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "lens.vtu").string() + " --cells 1500 --json " + options);
+        EXPECT_EQ(r.status, 0) << r.out;
+        auto j = nlohmann::json::parse(r.out, nullptr, false);
+        EXPECT_FALSE(j.is_discarded()) << r.out;
+        EXPECT_EQ(j.value("inverted", -1), 0);
+        return j.is_discarded() ? -1 : j["refinement"].value("refined_cells", -1);
+    };
+    EXPECT_EQ(refined_cells(""), 0);
+    EXPECT_GT(refined_cells("--refine-thin 1"), 0);
+    EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin -1").status, 0);
 }
 
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {

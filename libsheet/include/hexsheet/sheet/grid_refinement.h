@@ -42,6 +42,10 @@ struct RefinedGrid {
     std::size_t refined_cells = 0;   ///< grid cells split into 27
     std::size_t transition_cells = 0;///< grid cells replaced by a node, edge or face template
     std::size_t closure_marked = 0;  ///< nodes the closure marked beyond the given ones
+    /// Per hex of `mesh` (by cell index): the grid cell it came from if that cell took a node,
+    /// edge or face template, else -1. A transition template's inner faces are slanted; a surface
+    /// through them is better met by its cell's faces (see surface_to_hex's classification).
+    std::vector<std::int32_t> transition_of;
 };
 
 /// The grid with every cell replaced by the template of its marked nodes (see above), after

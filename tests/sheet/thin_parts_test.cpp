@@ -1,0 +1,127 @@
+// Tests of finding thin parts and sizing the refined background around them
+// (libsheet/src/thin_parts.cpp, adaptive_grid.cpp) and of the pipeline with --refine-thin.
+#include "hexsheet/sheet/thin_parts.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hexsheet/hex/quality_hex.h"
+#include "hexsheet/sheet/surface_to_hex.h"
+#include "sheet/sheet_test_support.h"
+#include "surface_cases.h"
+
+namespace hexsheet {
+namespace {
+
+using cases::TriangleArrays;
+
+// An icosphere squashed along z: a disc `thickness` thick and 2 wide.
+TriangleArrays disc(double thickness) {
+    TriangleArrays t = cases::icosphere(4, 1.0);
+    for (Vec3& p : t.points) p.z *= 0.5 * thickness;
+    return t;
+}
+
+TriangleSurface surface_of(const TriangleArrays& t) {
+    auto s = TriangleSurface::from_triangles(t.points, t.triangles);
+    EXPECT_TRUE(static_cast<bool>(s));
+    return std::move(*s);
+}
+
+BackgroundGrid grid_around(const TriangleArrays& t, double size) {
+    Vec3 lo = t.points[0], hi = t.points[0];
+    for (const Vec3& p : t.points) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    }
+    BackgroundGridOptions options;
+    options.size = size;
+    auto g = make_background_grid(lo, hi, 1.0, 1.0, options);
+    EXPECT_TRUE(static_cast<bool>(g));
+    return std::move(*g);
+}
+
+TEST(ThinParts, ADiscThinnerThanTheCellsIsFoundAndABallIsNot) {
+    const TriangleArrays thin = disc(0.1), ball = cases::icosphere(4, 1.0);
+    const ThinPartMarks a = mark_thin_parts(grid_around(thin, 0.2), surface_of(thin), 0.2);
+    // Away from its rim the disc is 0.1 thick everywhere: most triangles are in a thin part.
+    EXPECT_GT(a.thin_samples, thin.triangles.size() / 2);
+    EXPECT_GT(a.marked_cells, 0u);
+    EXPECT_EQ(a.boxes, 1u);  // one part, one box
+    const ThinPartMarks b = mark_thin_parts(grid_around(ball, 0.2), surface_of(ball), 0.2);
+    EXPECT_EQ(b.thin_samples, 0u);
+    EXPECT_EQ(b.marked_cells, 0u);
+    for (std::uint8_t m : b.marks) EXPECT_EQ(m, 0);
+}
+
+TEST(ThinParts, ANarrowGapIsFoundWhereItsWallsFaceEachOther) {
+    // Two balls 0.06 apart along x: only near the gap are walls facing each other that close.
+    TriangleArrays two = cases::icosphere(4, 1.0), right = cases::icosphere(4, 1.0);
+    for (Vec3& p : two.points) p.x -= 1.03;
+    const std::int32_t offset = static_cast<std::int32_t>(two.points.size());
+    for (Vec3& p : right.points) two.points.push_back({p.x + 1.03, p.y, p.z});
+    for (const auto& t : right.triangles) two.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    const BackgroundGrid g = grid_around(two, 0.2);
+    const ThinPartMarks m = mark_thin_parts(g, surface_of(two), 0.2);
+    EXPECT_GT(m.thin_samples, 0u);
+    EXPECT_LT(m.thin_samples, two.triangles.size() / 20);
+    for (int k = 0; k <= g.nz; ++k)
+        for (int j = 0; j <= g.ny; ++j)
+            for (int i = 0; i <= g.nx; ++i)
+                if (m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))]) {
+                    EXPECT_LT(std::abs(g.lo.x + i * g.size), 0.6) << "a node marked far from the gap, at x = " << g.lo.x + i * g.size;
+                }
+}
+
+TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
+    const TriangleArrays thin = disc(0.12);
+    const TriangleSurface surface = surface_of(thin);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    BackgroundGridOptions options;
+    options.target_hexes = 4000;
+    Vec3 lo{-1, -1, -0.06}, hi{1, 1, 0.06};
+    double volume = 0;
+    for (const auto& t : thin.triangles) volume += triple_product(thin.points[t[0]], thin.points[t[1]], thin.points[t[2]]) / 6.0;
+    auto a = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, 1.0, 1, [](const std::string&) {});
+    ASSERT_TRUE(static_cast<bool>(a)) << a.error().message;
+    ASSERT_TRUE(a->refined.has_value());
+    EXPECT_GT(a->refined->refined_cells, 0u);
+    EXPECT_NEAR(a->estimated_hexes / 4000.0, 1.0, 0.1);
+    // The refined parts cost hexes: the cells are coarser than a uniform grid's for the same count.
+    EXPECT_GT(a->grid.size, size_for_target_hexes(volume, surface.area(), 4000));
+    // A given size is kept.
+    options.size = 0.1;
+    auto fixed = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, 1.0, 1, [](const std::string&) {});
+    ASSERT_TRUE(static_cast<bool>(fixed));
+    EXPECT_EQ(fixed->grid.size, 0.1);
+    EXPECT_EQ(fixed->rounds, 1);
+}
+
+// What the refinement gives today: a valid mesh of about the target count on the refined grid.
+// Not yet a closer one: on this disc the Hausdorff distance grows (0.065 -> 0.083), the cells
+// elsewhere being coarser to pay for the refined ones (docs/benchmarks.md).
+TEST(SurfaceToHex, RefiningAThinDiscGivesAValidMeshOfAboutTheTargetCount) {
+    // A disc 0.05 thick at about 3,000 hexes: uniform cells are thicker than the disc.
+    const TriangleSurface surface = surface_of(disc(0.05));
+    SurfaceToHexOptions options;
+    options.target_hexes = 3000;
+    options.threads = 1;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    EXPECT_EQ(uniform->report.refined_cells, 0u);
+    ASSERT_GT(uniform->report.size, 0.05);  // the case holds
+    options.refine_thin = 1.0;
+    auto refined = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(refined)) << refined.error().message;
+    test::expect_valid(refined->mesh, "refined disc");
+    EXPECT_GT(refined->report.refined_cells, 0u);
+    std::size_t inverted = 0;
+    for (Cell c : refined->mesh.cells()) inverted += hex_scaled_jacobian(refined->mesh.cell_points(c)) <= 0.0;
+    EXPECT_EQ(inverted, 0u);
+    EXPECT_NEAR(static_cast<double>(refined->report.hexes) / 3000.0, 1.0, 0.25);
+    EXPECT_GT(refined->report.size, uniform->report.size);  // coarser where not refined
+}
+
+}  // namespace
+}  // namespace hexsheet
