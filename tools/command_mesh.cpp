@@ -191,7 +191,8 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--refine-thin", options->refine_thin,
                         "Refine the grid in 27 (conformal, graded) around the cells where the solid or a gap is thinner than this many "
-                        "cells, so thin parts get cells of a third (0: a uniform grid; not with --background)")
+                        "cells, so thin parts get cells of a third (experimental; 0: a uniform grid; not with --background or --keep "
+                        "both)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--quality-floor", options->quality_floor,

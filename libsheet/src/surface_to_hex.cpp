@@ -70,6 +70,35 @@ std::vector<double> shortest_incident_edge(const HexMesh& mesh) {
     return shortest;
 }
 
+// The hexes of one transition template of a refined grid (`transition_of`: per cell, its grid
+// cell or -1) go in or out together, by the share of the template's volume that is in: the surface
+// then meets a template at its cell's faces (split into 1, 3, 7 or 9 quads), never at its slanted
+// inner faces, whose quads the placement would squash onto the surface (dino at 30k: 201 hexes
+// inverted through every optimiser round). Their values move to 3/4 or 1/4, so the manifold
+// repair is slow to part them.
+void group_transition_templates(const HexMesh& mesh, const std::vector<std::int32_t>& transition_of, CellClassification& classes) {
+    std::unordered_map<std::int32_t, std::pair<double, double>> share;  // grid cell -> (inside volume, volume)
+    for (Cell c : mesh.cells()) {
+        const std::int32_t t = transition_of[static_cast<std::size_t>(c.idx())];
+        if (t < 0) continue;
+        const double v = std::abs(hex_volume(mesh.cell_points(c)));
+        auto& [in, all] = share[t];
+        all += v;
+        if (classes.inside[static_cast<std::size_t>(c.idx())]) in += v;
+    }
+    std::size_t count = 0;
+    for (Cell c : mesh.cells()) {
+        const std::size_t i = static_cast<std::size_t>(c.idx());
+        if (transition_of[i] >= 0) {
+            const auto& [in, all] = share[transition_of[i]];
+            classes.inside[i] = in > 0.5 * all;
+            classes.value[i] = classes.inside[i] ? std::max(classes.value[i], 0.75) : std::min(classes.value[i], 0.25);
+        }
+        count += classes.inside[i];
+    }
+    classes.inside_count = count;
+}
+
 // Moves every interface node to its closest point on the surface and its copy in the new sheet
 // (pillow's shrunken node) to a depth below that point along the surface normal, so the sheet's
 // hexes start with that thickness wherever the surface is smooth: `depth_in_cells` times the
@@ -329,6 +358,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
     std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
+    if (options.refine_thin > 0.0 && (options.background || options.keep == KeepSides::both))
+        report.notes.push_back("the grid is not refined around thin parts (refine_thin) with a given background or both sides kept");
     if (options.background) {
         mesh = *options.background;
         report.size = mean_edge_length(mesh);
@@ -377,32 +408,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- classify ---
     detail::StageClock clock_classify("classify");
     CellClassification classes = classify_cells(mesh, *surface, winding, options.group, options.threads);
-    if (!transition_of.empty()) {
-        // The hexes of one transition template go in or out together, by the share of the
-        // template's volume that is in: the surface then meets the template at its cell's faces
-        // (split into 1, 3, 7 or 9 quads), never at its slanted inner faces, whose quads the
-        // placement would squash onto the surface.
-        std::unordered_map<std::int32_t, std::pair<double, double>> share;  // cell -> (inside volume, volume)
-        for (Cell c : mesh.cells()) {
-            const std::int32_t t = transition_of[static_cast<std::size_t>(c.idx())];
-            if (t < 0) continue;
-            const double v = std::abs(hex_volume(mesh.cell_points(c)));
-            auto& [in, all] = share[t];
-            all += v;
-            if (classes.inside[static_cast<std::size_t>(c.idx())]) in += v;
-        }
-        std::size_t count = 0;
-        for (Cell c : mesh.cells()) {
-            const std::size_t i = static_cast<std::size_t>(c.idx());
-            if (transition_of[i] >= 0) {
-                const auto& [in, all] = share[transition_of[i]];
-                classes.inside[i] = in > 0.5 * all;
-                classes.value[i] = classes.inside[i] ? std::max(classes.value[i], 0.75) : std::min(classes.value[i], 0.25);
-            }
-            count += classes.inside[i];
-        }
-        classes.inside_count = count;
-    }
+    if (!transition_of.empty()) group_transition_templates(mesh, transition_of, classes);
     report.crossed_hexes = classes.crossed_count;
     report.inside_hexes = classes.inside_count;
     report.stages.push_back(clock_classify.finish(count_text(classes.inside_count) + " inside, " + count_text(classes.crossed_count) + " crossed"));

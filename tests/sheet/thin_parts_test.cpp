@@ -123,5 +123,20 @@ TEST(SurfaceToHex, RefiningAThinDiscGivesAValidMeshOfAboutTheTargetCount) {
     EXPECT_GT(refined->report.size, uniform->report.size);  // coarser where not refined
 }
 
+TEST(SurfaceToHex, RefineThinIsNotAppliedWithBothSidesKeptAndSaysSo) {
+    SurfaceToHexOptions options;
+    options.target_hexes = 2000;
+    options.threads = 1;
+    options.keep = KeepSides::both;
+    options.refine_thin = 1.0;
+    options.optimize = false;
+    auto r = surface_to_hex(surface_of(disc(0.05)), options);
+    ASSERT_TRUE(static_cast<bool>(r)) << r.error().message;
+    EXPECT_EQ(r->report.refined_cells, 0u);
+    bool noted = false;
+    for (const std::string& n : r->report.notes) noted = noted || n.find("not refined around thin parts") != std::string::npos;
+    EXPECT_TRUE(noted);
+}
+
 }  // namespace
 }  // namespace hexsheet

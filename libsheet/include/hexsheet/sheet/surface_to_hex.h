@@ -46,7 +46,8 @@ struct SurfaceToHexOptions {
     const HexMesh* background = nullptr;
     /// The grid is 3-refined (conformal templates, grid_refinement.h) around the cells holding
     /// surface where the solid or a gap is thinner than this many cells (mark_thin_parts), so such
-    /// parts get cells of a third. 0: a uniform grid. Not applied to a given background.
+    /// parts get cells of a third. 0: a uniform grid. Not applied (a note says so) to a given
+    /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
     GroupRule group = GroupRule::winding;
     KeepSides keep = KeepSides::inside;
