@@ -390,12 +390,16 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                 mesh = std::move(adaptive->grid.mesh);
             }
         } else {
-            auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options);
+            // Keeping both sides needs the whole box; the solid only the cells in or near it.
+            const GridBand band{*surface, winding, options.grid_band};
+            const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
+            auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options, banded ? &band : nullptr);
             if (!grid) return grid.error();
             report.size = grid->size;
             mesh = std::move(grid->mesh);
+            const std::size_t box_cells = static_cast<std::size_t>(grid->nx) * static_cast<std::size_t>(grid->ny) * static_cast<std::size_t>(grid->nz);
             say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
-                std::to_string(grid->size));
+                std::to_string(grid->size) + (banded ? ", " + count_text(mesh.cell_count()) + " of the " + count_text(box_cells) + " in or near the surface built" : ""));
         }
     }
     report.background_hexes = mesh.cell_count();

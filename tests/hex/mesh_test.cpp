@@ -168,6 +168,36 @@ TEST(HexMesh, DeleteAndCompactRemovesWhatIsUnused) {
     EXPECT_EQ(mesh.edge_count(), 12u);
 }
 
+TEST(HexMesh, GridPartIsTheWholeGridWithTheOtherCellsDeleted) {
+    const int nx = 5, ny = 4, nz = 3;
+    const Vec3 lo{-1.0, 0.5, 2.0}, hi{1.5, 2.0, 2.7};
+    std::mt19937 rng(7);
+    for (int trial = 0; trial < 6; ++trial) {
+        std::vector<std::uint8_t> keep(static_cast<std::size_t>(nx * ny * nz));
+        for (auto& k : keep) k = (rng() % 3) != 0;
+        if (trial == 0) std::fill(keep.begin(), keep.end(), 1);
+        HexMesh part = make_grid_part(nx, ny, nz, lo, hi, keep);
+        HexMesh whole = make_grid(nx, ny, nz, lo, hi);
+        for (std::size_t c = 0; c < keep.size(); ++c)
+            if (!keep[c]) whole.delete_cell(Cell(static_cast<std::int32_t>(c)));
+        whole.collect_garbage();
+        ASSERT_EQ(part.cell_count(), whole.cell_count());
+        ASSERT_EQ(part.vertex_count(), whole.vertex_count());
+        EXPECT_EQ(part.edge_count(), whole.edge_count());
+        EXPECT_EQ(part.face_count(), whole.face_count());
+        EXPECT_EQ(boundary_face_count(part), boundary_face_count(whole));
+        for (Vertex v : part.vertices()) EXPECT_EQ(part.position(v), whole.position(v)) << "vertex " << v.idx();
+        for (Cell c : part.cells())
+            for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(part.cell_vertices(c)[k], whole.cell_vertices(c)[k]) << "cell " << c.idx();
+        // (A random part may touch itself along edges: check() would rightly call it non-manifold.)
+        if (trial == 0) expect_clean(part);
+    }
+    const std::vector<std::uint8_t> none(static_cast<std::size_t>(nx * ny * nz), 0);
+    EXPECT_EQ(make_grid_part(nx, ny, nz, lo, hi, none).vertex_count(), 0u);
+    const std::vector<std::uint8_t> short_mask(5, 1);
+    EXPECT_THROW(make_grid_part(nx, ny, nz, lo, hi, short_mask), std::invalid_argument);
+}
+
 TEST(HexMesh, PropertiesHaveDefaultsFollowGrowthAndCanBeRemoved) {
     HexMesh mesh;
     auto weight = mesh.add_property<Vertex, double>("weight", 2.5);

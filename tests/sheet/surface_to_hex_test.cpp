@@ -375,6 +375,40 @@ TEST(SurfaceToHex, OpenSurfaceGivesAValidMeshWithANote) {
     EXPECT_TRUE(noted);
 }
 
+TEST(SurfaceToHex, GridBandGivesTheMeshOfTheWholeGrid) {
+    // The band leaves out cells that the cut would remove anyway: the result must be the same mesh,
+    // node for node, as from the whole box (on a box mostly far from the surface, a torus, and an
+    // open surface, whose winding number passes 1/2 away from its triangles, beside a sphere).
+    TriangleArrays spheres = cases::icosphere(3, 1.0), small = cases::icosphere(3, 0.7);
+    const std::int32_t offset = static_cast<std::int32_t>(spheres.points.size());
+    for (Vec3 p : small.points) spheres.points.push_back(p + Vec3{2.5, 2.5, 2.5});
+    for (auto t : small.triangles) spheres.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    TriangleArrays open = cases::icosphere(3, 1.0);
+    open.triangles.resize(open.triangles.size() - 40);
+    const std::int32_t open_offset = static_cast<std::int32_t>(open.points.size());
+    for (Vec3 p : small.points) open.points.push_back(p + Vec3{-2.5, 2.5, 2.5});
+    for (auto t : small.triangles) open.triangles.push_back({t[0] + open_offset, t[1] + open_offset, t[2] + open_offset});
+    const std::pair<const char*, TriangleArrays> surfaces[] = {
+        {"two spheres", std::move(spheres)}, {"torus", cases::torus(1.0, 0.35, 40, 16)}, {"open sphere", std::move(open)}};
+    for (const auto& [name, arrays] : surfaces) {
+        const TriangleSurface surface = surface_of(arrays);
+        SurfaceToHexOptions options;
+        options.target_hexes = 2000;
+        options.threads = 1;
+        auto banded = surface_to_hex(surface, options);
+        options.grid_band = 0.0;
+        auto whole = surface_to_hex(surface, options);
+        ASSERT_TRUE(banded && whole) << name;
+        EXPECT_LT(banded->report.background_hexes, whole->report.background_hexes) << name;
+        ASSERT_EQ(banded->mesh.cell_count(), whole->mesh.cell_count()) << name;
+        ASSERT_EQ(banded->mesh.vertex_slots(), whole->mesh.vertex_slots()) << name;
+        std::size_t moved = 0;
+        for (Vertex v : whole->mesh.vertices()) moved += banded->mesh.position(v) != whole->mesh.position(v);
+        EXPECT_EQ(moved, 0u) << name;
+        for (Cell c : whole->mesh.cells()) EXPECT_EQ(banded->mesh.cell_vertices(c), whole->mesh.cell_vertices(c)) << name;
+    }
+}
+
 TEST(SurfaceToHex, TwoSeparateSpheresGiveTwoComponents) {
     TriangleArrays a = cases::icosphere(4, 1.0), b = cases::icosphere(4, 0.8);
     const std::int32_t offset = static_cast<std::int32_t>(a.points.size());

@@ -2,7 +2,8 @@
 // triangle surface in, a conformal all-hex mesh of its inside out.
 //
 //   diagnose  the surface: closed, manifold, oriented, self-intersecting, inside out (flipped)
-//   grid      a background grid of cubes 5 % larger than the bounding box (or a given hex mesh)
+//   grid      a background grid of cubes 5 % larger than the bounding box (of it the cells inside
+//             the surface or near it), or a given hex mesh
 //   classify  each hex by the generalised winding number of its centre (or the other rules)
 //   repair    one-cell bumps and dents of the staircase, then the interface until it is a
 //             2-manifold (no hexes touching along an edge or a node)
@@ -49,6 +50,11 @@ struct SurfaceToHexOptions {
     /// parts get cells of a third. 0: a uniform grid. Not applied (a note says so) to a given
     /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
+    /// With KeepSides::inside and a uniform grid, only the grid's cells inside the surface or
+    /// within this many cells of it are built (GridBand; the rest of the box is outside, far from
+    /// the surface, and would be cut away): the same mesh for a fraction of the memory and time.
+    /// 0 or less: the whole box.
+    double grid_band = 3.0;
     GroupRule group = GroupRule::winding;
     KeepSides keep = KeepSides::inside;
     /// Boundary edges sharper than this (degrees from flat) become feature curves the optimiser
@@ -137,7 +143,7 @@ struct SurfaceToHexReport {
     std::vector<std::string> notes;  ///< what the pipeline assumed or did about the input
     bool flipped = false;            ///< the surface was inside out and was meshed reversed
     double size = 0.0;               ///< background cell size (mean edge length of a given background)
-    std::size_t background_hexes = 0;
+    std::size_t background_hexes = 0;  ///< hexes of the background built (with grid_band, those in or near the surface)
     std::size_t refined_cells = 0;     ///< grid cells split into 27 at thin parts (refine_thin)
     std::size_t transition_cells = 0;  ///< grid cells graded around them
     std::size_t crossed_hexes = 0;
