@@ -127,6 +127,13 @@ void HexMesh::reserve(std::size_t vertices, std::size_t cells) {
     cell_props_.reserve(cells);
 }
 
+void HexMesh::shrink_to_fit() {
+    vertex_props_.shrink_to_fit();
+    edge_props_.shrink_to_fit();
+    face_props_.shrink_to_fit();
+    cell_props_.shrink_to_fit();
+}
+
 void HexMesh::require(Vertex v) const { if (!is_live(v)) misuse("vertex " + describe(v, vertex_slots(), v.is_valid() && static_cast<std::size_t>(v.idx()) < vertex_slots() && is_deleted(v))); }
 void HexMesh::require(Edge e) const { if (!is_live(e)) misuse("edge " + describe(e, edge_slots(), e.is_valid() && static_cast<std::size_t>(e.idx()) < edge_slots() && is_deleted(e))); }
 void HexMesh::require(Face f) const { if (!is_live(f)) misuse("face " + describe(f, face_slots(), f.is_valid() && static_cast<std::size_t>(f.idx()) < face_slots() && is_deleted(f))); }

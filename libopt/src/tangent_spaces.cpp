@@ -104,23 +104,30 @@ MovableVerticesManifold::MovableVerticesManifold(const VertexConstraints& constr
     }
     tangent_offset_.push_back(tangent_);
     ambient_ = static_cast<int>(3 * movable_.size());
-    base_at_.resize(movable_.size());
-    output_at_.resize(movable_.size());
-    base_.resize(movable_.size());
-    output_.resize(movable_.size());
-    base_valid_.assign(movable_.size(), 0);
-    output_valid_.assign(movable_.size(), 0);
+    cache_of_.resize(movable_.size());
+    std::size_t constrained = 0;
+    for (std::size_t i = 0; i < movable_.size(); ++i)
+        cache_of_[i] = constraints_.role(movable_[i]) == VertexRole::free ? -1 : static_cast<std::int32_t>(constrained++);
+    base_at_.resize(constrained);
+    output_at_.resize(constrained);
+    base_.resize(constrained);
+    output_.resize(constrained);
+    base_valid_.assign(constrained, 0);
+    output_valid_.assign(constrained, 0);
 }
 
 const TangentBasis& MovableVerticesManifold::basis(std::size_t i, const double* x) const {
+    static const TangentBasis identity = basis_from_direction(VertexRole::free, {});
+    if (cache_of_[i] < 0) return identity;
+    const std::size_t c = static_cast<std::size_t>(cache_of_[i]);
     const Vec3 p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    if (output_valid_[i] && output_at_[i] == p) return output_[i];
-    if (!base_valid_[i] || !(base_at_[i] == p)) {
-        base_[i] = tangent_basis(constraints_, movable_[i], p * scale_);
-        base_at_[i] = p;
-        base_valid_[i] = 1;
+    if (output_valid_[c] && output_at_[c] == p) return output_[c];
+    if (!base_valid_[c] || !(base_at_[c] == p)) {
+        base_[c] = tangent_basis(constraints_, movable_[i], p * scale_);
+        base_at_[c] = p;
+        base_valid_[c] = 1;
     }
-    return base_[i];
+    return base_[c];
 }
 
 bool MovableVerticesManifold::Plus(const double* x, const double* delta, double* out) const {
@@ -145,10 +152,10 @@ bool MovableVerticesManifold::Plus(const double* x, const double* delta, double*
             if (!std::isfinite(r.x + r.y + r.z)) ok.store(false, std::memory_order_relaxed);
             // The basis at the new point, from the projection just made (the next gradient
             // projection happens there). Safe: each i is written by one task.
-            const TangentBasis nb = basis_from_direction(role, direction);
-            output_at_[i] = r;
-            output_[i] = nb;
-            output_valid_[i] = 1;
+            const std::size_t c = static_cast<std::size_t>(cache_of_[i]);
+            output_at_[c] = r;
+            output_[c] = basis_from_direction(role, direction);
+            output_valid_[c] = 1;
         });
     });
     return ok.load();

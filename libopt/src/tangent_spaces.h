@@ -7,6 +7,7 @@
 #include <ceres/manifold.h>
 #include <tbb/task_arena.h>
 
+#include <cstdint>
 #include <memory>
 
 #include <vector>
@@ -69,8 +70,10 @@ private:
     double scale_ = 1.0;
     int threads_ = 0;
     std::unique_ptr<tbb::task_arena> arena_;
-    // Two cached bases per vertex: at the last point a basis was asked for (the line search's
-    // base point) and at the last point Plus produced (the next gradient's point).
+    // Two cached bases per constrained vertex (a free vertex's basis is the identity): at the last
+    // point a basis was asked for (the line search's base point) and at the last point Plus
+    // produced (the next gradient's point). cache_of_[i]: movable i's entry, or -1 when free.
+    std::vector<std::int32_t> cache_of_;
     mutable std::vector<Vec3> base_at_, output_at_;
     mutable std::vector<TangentBasis> base_, output_;
     mutable std::vector<char> base_valid_, output_valid_;

@@ -490,6 +490,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                                                                   outer.error().message);
         }
     }
+    // The last edit of the topology: the grid's and the pillow's spare capacity goes back.
+    mesh.shrink_to_fit();
     report.stages.push_back(clock_sheets.finish(count_text(mesh.cell_count()) + " hexes, " + count_text(interface_nodes.size()) + " surface nodes"));
     say("sheets: " + count_text(mesh.cell_count()) + " hexes, " + count_text(interface_nodes.size()) + " nodes on the surface");
 

@@ -198,6 +198,31 @@ TEST(HexMesh, GridPartIsTheWholeGridWithTheOtherCellsDeleted) {
     EXPECT_THROW(make_grid_part(nx, ny, nz, lo, hi, short_mask), std::invalid_argument);
 }
 
+TEST(HexMesh, ShrinkToFitKeepsTheMeshAndItsProperties) {
+    HexMesh mesh = make_grid(4, 3, 2);
+    auto material = mesh.add_property<Cell, int>("material", 0);
+    for (Cell c : mesh.cells()) material[c] = 3 * c.idx();
+    mesh.delete_cell(Cell(5));
+    mesh.collect_garbage();
+    const HexMesh before = mesh;
+    mesh.shrink_to_fit();
+    ASSERT_EQ(mesh.cell_count(), before.cell_count());
+    for (Vertex v : before.vertices()) EXPECT_EQ(mesh.position(v), before.position(v));
+    for (Cell c : before.cells()) {
+        EXPECT_EQ(mesh.cell_vertices(c), before.cell_vertices(c));
+        EXPECT_EQ(mesh.vertex_cells(mesh.cell_vertices(c)[0]).size(), before.vertex_cells(before.cell_vertices(c)[0]).size());
+    }
+    for (Cell c : mesh.cells()) EXPECT_EQ(material[c], (*before.find_property<Cell, int>("material"))[c]);
+    expect_clean(mesh);
+    // Still editable: grow past the shrunk capacity and compact again.
+    const Vertex extra = mesh.add_vertex({9, 9, 9});
+    mesh.delete_vertex(extra);
+    mesh.delete_cell(Cell(static_cast<std::int32_t>(mesh.cell_slots()) - 1));  // a corner of the block
+    mesh.collect_garbage();
+    EXPECT_EQ(mesh.cell_count(), before.cell_count() - 1);
+    expect_clean(mesh);
+}
+
 TEST(HexMesh, PropertiesHaveDefaultsFollowGrowthAndCanBeRemoved) {
     HexMesh mesh;
     auto weight = mesh.add_property<Vertex, double>("weight", 2.5);

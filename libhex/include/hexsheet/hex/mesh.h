@@ -67,6 +67,9 @@ public:
     std::size_t cell_slots() const { return cell_props_.size(); }
     /// Reserves room for about n vertices and m cells (edges and faces estimated as 3 per cell).
     void reserve(std::size_t vertices, std::size_t cells);
+    /// Gives back the arrays' spare capacity (left by reserve, growth, or collect_garbage, which
+    /// keeps it for the edits that usually follow): after the last edit of a big mesh.
+    void shrink_to_fit();
 
     // ---- ranges of live entities ----
     EntityRange<Vertex> vertices() const { return EntityRange<Vertex>(vertex_deleted_.raw()); }

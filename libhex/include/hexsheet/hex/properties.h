@@ -31,6 +31,7 @@ public:
     virtual ~PropertyArrayBase() = default;
     virtual void resize(std::size_t n) = 0;
     virtual void reserve(std::size_t n) = 0;
+    virtual void shrink_to_fit() = 0;
     /// Keeps the entries listed in `kept` (old indices, increasing), in that order.
     virtual void compact(const std::vector<std::int32_t>& kept) = 0;
     /// Copies entry `from` to entry `to`.
@@ -53,6 +54,7 @@ public:
         : PropertyArrayBase(std::move(name), builtin), default_(std::move(default_value)), data_(n, default_) {}
     void resize(std::size_t n) override { data_.resize(n, default_); }
     void reserve(std::size_t n) override { data_.reserve(n); }
+    void shrink_to_fit() override { data_.shrink_to_fit(); }
     void compact(const std::vector<std::int32_t>& kept) override {
         std::size_t out = 0;
         for (std::int32_t old : kept) data_[out++] = data_[static_cast<std::size_t>(old)];
@@ -157,6 +159,7 @@ public:
     std::size_t size() const { return size_; }
     void resize(std::size_t n) { for (auto& a : arrays_) a->resize(n); size_ = n; }
     void reserve(std::size_t n) { for (auto& a : arrays_) a->reserve(n); }
+    void shrink_to_fit() { for (auto& a : arrays_) a->shrink_to_fit(); }
     void compact(const std::vector<std::int32_t>& kept) { for (auto& a : arrays_) a->compact(kept); size_ = kept.size(); }
 
 private:
