@@ -107,27 +107,29 @@ MovableVerticesManifold::MovableVerticesManifold(const VertexConstraints& constr
     cache_of_.resize(movable_.size());
     std::size_t constrained = 0;
     for (std::size_t i = 0; i < movable_.size(); ++i)
-        cache_of_[i] = constraints_.role(movable_[i]) == VertexRole::free ? -1 : static_cast<std::int32_t>(constrained++);
-    base_at_.resize(constrained);
-    output_at_.resize(constrained);
-    base_.resize(constrained);
-    output_.resize(constrained);
-    base_valid_.assign(constrained, 0);
-    output_valid_.assign(constrained, 0);
+        cache_of_[i] = constraints_.role(movable_[i]) == VertexRole::free ? -1 : static_cast<std::int32_t>(ring * constrained++);
+    seen_.resize(ring * constrained);
+    next_.assign(constrained, 0);
 }
 
-const TangentBasis& MovableVerticesManifold::basis(std::size_t i, const double* x) const {
-    static const TangentBasis identity = basis_from_direction(VertexRole::free, {});
-    if (cache_of_[i] < 0) return identity;
-    const std::size_t c = static_cast<std::size_t>(cache_of_[i]);
+void MovableVerticesManifold::remember(std::size_t i, const Vec3& p, const Vec3& direction) const {
+    const std::size_t first = static_cast<std::size_t>(cache_of_[i]);
+    std::uint8_t& next = next_[first / ring];
+    seen_[first + next] = {p, direction};
+    next = static_cast<std::uint8_t>((next + 1) % ring);
+}
+
+TangentBasis MovableVerticesManifold::basis(std::size_t i, const double* x) const {
+    const VertexRole role = constraints_.role(movable_[i]);
+    if (cache_of_[i] < 0) return basis_from_direction(role, {});
+    const std::size_t first = static_cast<std::size_t>(cache_of_[i]);
     const Vec3 p{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    if (output_valid_[c] && output_at_[c] == p) return output_[c];
-    if (!base_valid_[c] || !(base_at_[c] == p)) {
-        base_[c] = tangent_basis(constraints_, movable_[i], p * scale_);
-        base_at_[c] = p;
-        base_valid_[c] = 1;
-    }
-    return base_[c];
+    for (std::size_t k = 0; k < ring; ++k)
+        if (seen_[first + k].at == p) return basis_from_direction(role, seen_[first + k].direction);
+    Vec3 direction;
+    if (role == VertexRole::surface || role == VertexRole::curve) constraints_.project(movable_[i], p * scale_, &direction);
+    remember(i, p, direction);
+    return basis_from_direction(role, direction);
 }
 
 bool MovableVerticesManifold::Plus(const double* x, const double* delta, double* out) const {
@@ -152,10 +154,7 @@ bool MovableVerticesManifold::Plus(const double* x, const double* delta, double*
             if (!std::isfinite(r.x + r.y + r.z)) ok.store(false, std::memory_order_relaxed);
             // The basis at the new point, from the projection just made (the next gradient
             // projection happens there). Safe: each i is written by one task.
-            const std::size_t c = static_cast<std::size_t>(cache_of_[i]);
-            output_at_[c] = r;
-            output_[c] = basis_from_direction(role, direction);
-            output_valid_[c] = 1;
+            remember(i, r, direction);
         });
     });
     return ok.load();
@@ -164,7 +163,7 @@ bool MovableVerticesManifold::Plus(const double* x, const double* delta, double*
 bool MovableVerticesManifold::PlusJacobian(const double* x, double* jacobian) const {
     std::fill(jacobian, jacobian + static_cast<std::size_t>(ambient_) * static_cast<std::size_t>(tangent_), 0.0);
     for (std::size_t i = 0; i < movable_.size(); ++i) {
-        const TangentBasis& b = basis(i, x);
+        const TangentBasis b = basis(i, x);
         for (int r = 0; r < 3; ++r)
             for (int k = 0; k < b.dimension; ++k)
                 jacobian[(3 * i + static_cast<std::size_t>(r)) * static_cast<std::size_t>(tangent_) + static_cast<std::size_t>(tangent_offset_[i] + k)] = b.axis[k][r];
@@ -184,7 +183,7 @@ bool MovableVerticesManifold::RightMultiplyByPlusJacobian(const double* x, int n
                 t[tangent_offset_[i] + 2] = g.z;
                 continue;
             }
-            const TangentBasis& b = basis(i, x);
+            const TangentBasis b = basis(i, x);
             for (int k = 0; k < b.dimension; ++k) t[tangent_offset_[i] + k] = dot(g, b.axis[k]);
         }
     }
@@ -194,7 +193,7 @@ bool MovableVerticesManifold::RightMultiplyByPlusJacobian(const double* x, int n
 bool MovableVerticesManifold::Minus(const double* y, const double* x, double* out) const {
     for (std::size_t i = 0; i < movable_.size(); ++i) {
         const Vec3 d{y[3 * i] - x[3 * i], y[3 * i + 1] - x[3 * i + 1], y[3 * i + 2] - x[3 * i + 2]};
-        const TangentBasis& b = basis(i, x);
+        const TangentBasis b = basis(i, x);
         for (int k = 0; k < b.dimension; ++k) out[tangent_offset_[i] + k] = dot(d, b.axis[k]);
     }
     return true;
@@ -203,7 +202,7 @@ bool MovableVerticesManifold::Minus(const double* y, const double* x, double* ou
 bool MovableVerticesManifold::MinusJacobian(const double* x, double* jacobian) const {
     std::fill(jacobian, jacobian + static_cast<std::size_t>(ambient_) * static_cast<std::size_t>(tangent_), 0.0);
     for (std::size_t i = 0; i < movable_.size(); ++i) {
-        const TangentBasis& b = basis(i, x);
+        const TangentBasis b = basis(i, x);
         for (int k = 0; k < b.dimension; ++k)
             for (int r = 0; r < 3; ++r)
                 jacobian[static_cast<std::size_t>(tangent_offset_[i] + k) * static_cast<std::size_t>(ambient_) + 3 * i + static_cast<std::size_t>(r)] = b.axis[k][r];

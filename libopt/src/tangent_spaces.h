@@ -7,6 +7,7 @@
 #include <ceres/manifold.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 
@@ -61,7 +62,10 @@ public:
     bool euclidean() const { return ambient_ == tangent_; }
 
 private:
-    const TangentBasis& basis(std::size_t i, const double* x) const;
+    TangentBasis basis(std::size_t i, const double* x) const;
+    /// Remembers that vertex i (constrained) lies at p, where the surface normal or curve tangent
+    /// is `direction`.
+    void remember(std::size_t i, const Vec3& p, const Vec3& direction) const;
     const VertexConstraints& constraints_;
     std::vector<Vertex> movable_;
     std::vector<int> tangent_offset_;
@@ -70,13 +74,18 @@ private:
     double scale_ = 1.0;
     int threads_ = 0;
     std::unique_ptr<tbb::task_arena> arena_;
-    // Two cached bases per constrained vertex (a free vertex's basis is the identity): at the last
-    // point a basis was asked for (the line search's base point) and at the last point Plus
-    // produced (the next gradient's point). cache_of_[i]: movable i's entry, or -1 when free.
+    // The last `ring` points each constrained vertex was projected at, with their normal or
+    // tangent (a free vertex's basis is the identity): the line search's base point and its trial
+    // points, one of which Ceres accepts and asks the basis at next. cache_of_[i]: movable i's
+    // first entry, or -1 when free.
+    static constexpr std::size_t ring = 4;
+    struct Seen {
+        Vec3 at{std::nan(""), 0.0, 0.0};
+        Vec3 direction;
+    };
     std::vector<std::int32_t> cache_of_;
-    mutable std::vector<Vec3> base_at_, output_at_;
-    mutable std::vector<TangentBasis> base_, output_;
-    mutable std::vector<char> base_valid_, output_valid_;
+    mutable std::vector<Seen> seen_;
+    mutable std::vector<std::uint8_t> next_;
 };
 
 }  // namespace hexsheet::opt_detail

@@ -63,6 +63,7 @@ struct TriangleSurface::Impl {
     // into these vectors, so Impl never moves (TriangleSurface moves its pointer).
     std::vector<CgalTriangle> tree_triangles;
     std::vector<std::int32_t> tree_triangle_index;
+    std::vector<std::int32_t> tree_position;  // triangle index -> its entry in tree_triangles, or -1
     std::vector<CgalSegment> tree_segments;
     std::vector<std::int32_t> tree_segment_index;
     TriangleTree triangle_tree;
@@ -101,6 +102,9 @@ struct TriangleSurface::Impl {
             }
         }
         if (!triangles.empty()) diagonal = length(hi - lo);
+        tree_position.assign(triangles.size(), -1);
+        for (std::size_t i = 0; i < tree_triangle_index.size(); ++i)
+            tree_position[static_cast<std::size_t>(tree_triangle_index[i])] = static_cast<std::int32_t>(i);
         // Build both trees and their search hints now: later (const) queries then never build
         // anything, which is what makes them safe to run from several threads.
         if (!tree_triangles.empty()) {
@@ -200,12 +204,24 @@ TriangleSurface TriangleSurface::from_boundary(const HexMesh& mesh) {
     return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
 }
 
-SurfacePoint TriangleSurface::closest(const Vec3& p) const {
+SurfacePoint TriangleSurface::closest(const Vec3& p) const { return closest(p, -1); }
+
+SurfacePoint TriangleSurface::closest(const Vec3& p, std::int32_t hint) const {
     // A surface without triangles (from_boundary of an empty mesh) has no closest point.
     SurfacePoint best{p, {0, 0, 0}, -1, std::numeric_limits<double>::infinity()};
     const CgalPoint query = to_cgal(p);
     if (!impl_->tree_triangles.empty()) {
-        const auto [point, id] = impl_->triangle_tree.closest_point_and_primitive(query);
+        const std::int32_t entry =
+            hint >= 0 && static_cast<std::size_t>(hint) < impl_->tree_position.size() ? impl_->tree_position[static_cast<std::size_t>(hint)] : -1;
+        TriangleTree::Point_and_primitive_id found;
+        if (entry >= 0) {
+            // The hint's own closest point (on the surface, so a valid start) bounds the traversal.
+            const auto start = impl_->tree_triangles.cbegin() + entry;
+            found = impl_->triangle_tree.closest_point_and_primitive(query, {Kernel::Construct_projected_point_3()(*start, query), start});
+        } else {
+            found = impl_->triangle_tree.closest_point_and_primitive(query);
+        }
+        const auto& [point, id] = found;
         const std::size_t t =
             static_cast<std::size_t>(impl_->tree_triangle_index[static_cast<std::size_t>(id - impl_->tree_triangles.cbegin())]);
         best = {from_cgal(point), impl_->normals[t], static_cast<std::int32_t>(t), length(from_cgal(point) - p)};

@@ -1,6 +1,7 @@
 #include "hexsheet/opt/vertex_constraints.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -83,7 +84,9 @@ Vec3 VertexConstraints::project(Vertex v, const Vec3& p, Vec3* tangent_normal) c
             result = fixed_positions_[slot(v)];
             break;
         case VertexRole::surface: {
-            const SurfacePoint s = surface_->closest(p);
+            std::atomic_ref<std::int32_t> hint(hints_[slot(v)]);
+            const SurfacePoint s = surface_->closest(p, hint.load(std::memory_order_relaxed));
+            hint.store(s.triangle, std::memory_order_relaxed);
             result = s.point;
             direction = s.normal;
             break;
@@ -173,6 +176,7 @@ Result<VertexConstraints> make_constraints(const HexMesh& mesh, const Constraint
     c.roles_.assign(slots, VertexRole::free);
     c.live_.assign(slots, 0);
     c.curve_of_vertex_.assign(slots, -1);
+    c.hints_.assign(slots, -1);
     c.curve_start_.assign(1, 0);
     c.fixed_positions_ = mesh.positions().raw();
     for (Vertex v : mesh.vertices()) c.live_[slot(v)] = 1;

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <thread>
 
 #include "opt/opt_test_support.h"
 #include "hexsheet/hex/grid.h"
 #include "hexsheet/opt/triangle_surface.h"
+#include "surface_cases.h"
 
 namespace hexsheet {
 namespace {
@@ -99,6 +101,42 @@ TEST(TriangleSurface, ProperTriangleWinsOverDegenerateOneAtTheSameDistance) {
     expect_vec_near(c.point, {0.5, 0.0, 0.0});
     EXPECT_EQ(c.triangle, 1);
     expect_vec_near(c.normal, {0, 0, 1});
+}
+
+TEST(TriangleSurface, HintedQueryFindsAClosestPointWhateverTheHint) {
+    // A torus (curved, with a hole: the closest point jumps across it) plus one degenerate
+    // triangle; hints right, wrong, far, degenerate, out of range and none.
+    cases::TriangleArrays t = cases::torus(1.0, 0.3, 24, 12);
+    t.points.push_back({0.0, 0.0, 0.5});
+    t.points.push_back({0.0, 0.0, 0.7});
+    t.points.push_back({0.0, 0.0, 0.9});
+    const auto n = static_cast<std::int32_t>(t.points.size());
+    t.triangles.push_back({n - 3, n - 2, n - 1});
+    const std::int32_t triangles = static_cast<std::int32_t>(t.triangles.size());
+    const TriangleSurface s = TriangleSurface::from_triangles(t.points, t.triangles).value();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> coordinate(-1.6, 1.6);
+    std::uniform_int_distribution<std::int32_t> any(-3, triangles + 3);
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3 p{coordinate(rng), coordinate(rng), 0.5 * coordinate(rng)};
+        const SurfacePoint plain = s.closest(p);
+        for (std::int32_t hint : {plain.triangle, any(rng), triangles - 1, -1, triangles + 7}) {
+            const SurfacePoint hinted = s.closest(p, hint);
+            ASSERT_NEAR(hinted.distance, plain.distance, 1e-12) << "point " << i << ", hint " << hint;
+            EXPECT_NEAR(length(hinted.point - p), hinted.distance, 1e-12);
+            ASSERT_GE(hinted.triangle, 0);
+            // The point lies on the triangle it names.
+            const auto& tri = t.triangles[static_cast<std::size_t>(hinted.triangle)];
+            const Vec3 a = t.points[static_cast<std::size_t>(tri[0])], b = t.points[static_cast<std::size_t>(tri[1])],
+                       c = t.points[static_cast<std::size_t>(tri[2])];
+            const Vec3 normal = cross(b - a, c - a);
+            if (length(normal) > 1e-9) {
+                EXPECT_NEAR(dot(hinted.point - a, normal / length(normal)), 0.0, 1e-9);
+                EXPECT_NEAR(length(cross(b - a, hinted.point - a)) + length(cross(c - b, hinted.point - b)) + length(cross(a - c, hinted.point - c)),
+                            length(normal), 1e-9);
+            }
+        }
+    }
 }
 
 TEST(TriangleSurface, FromTrianglesErrors) {

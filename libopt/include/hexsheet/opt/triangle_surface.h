@@ -47,6 +47,12 @@ public:
 
     /// The closest point of the surface to p.
     SurfacePoint closest(const Vec3& p) const;
+    /// The same, searched from triangle `hint` (an earlier answer for a point near p): its
+    /// closest point to p bounds the search, so a point that moved a little is found after a few
+    /// tree nodes. The answer is a closest point whatever the hint (-1 or out of range: none);
+    /// where several triangles are equally close (p's closest point on their common edge or
+    /// corner) it may name another of them than closest(p).
+    SurfacePoint closest(const Vec3& p, std::int32_t hint) const;
 
     std::span<const Vec3> points() const;
     std::span<const std::array<std::int32_t, 3>> triangles() const;

@@ -62,7 +62,12 @@ public:
     /// point of its curve. `tangent_normal` receives the unit surface normal (surface; zero on a
     /// degenerate triangle), the unit curve tangent (curve, either sign) or zero (free, fixed).
     /// Throws std::invalid_argument for a slot out of range. Cost O(1) (free, fixed), one
-    /// closest-point query (surface), or linear in the vertex's few segments (curve).
+    /// closest-point query (surface), or linear in the vertex's few segments (curve). A surface
+    /// vertex's query starts from the triangle of its last one (TriangleSurface::closest with a
+    /// hint): an optimiser's steps move a vertex little, and the search then visits a few tree
+    /// nodes. Safe to call from several threads for different vertices (and for the same one:
+    /// the hint is only a hint, though which of two equally close triangles names the normal may
+    /// then depend on the order).
     Vec3 project(Vertex v, const Vec3& p, Vec3* tangent_normal = nullptr) const;
 
     const TriangleSurface* surface() const { return surface_; }
@@ -139,6 +144,7 @@ private:
     double coverage_tolerance_ = 0.0;
     double coverage_reach_ = std::numeric_limits<double>::infinity();
     std::vector<std::uint8_t> keep_covering_;  // slot -> 1: tied by the coverage terms even when free
+    mutable std::vector<std::int32_t> hints_;  // slot -> triangle of its last surface projection, or -1 (atomic_ref access)
 };
 
 /// Roles from the options: interior vertices free; boundary vertices by `options.boundary`;
