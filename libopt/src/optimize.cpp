@@ -316,11 +316,12 @@ private:
     void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
         if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !constraints_.surface() || !all_finite(x)) return;
         objective.write_back(x, mesh_);
-        if (!samples_) {
-            samples_ = opt_detail::surface_samples(*constraints_.surface());  // once per run
-            sample_hints_.assign(samples_->points.size(), -1);
-        }
-        objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads, sample_hints_),
+        // Not searched from hints (each sample's last quad, as the projections are): where a
+        // sample's closest point is a corner or edge of the quads, the hint keeps the triangle
+        // found first, whose normal decides the facing test, and the ties let go of tips (bull at
+        // 30k: Hausdorff 1.18 -> 3.81 %; docs/benchmarks.md).
+        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface());  // once per run
+        objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads),
                                  constraints_.coverage_weight(), constraints_.coverage_tolerance(), constraints_.coverage_reach());
     }
 
@@ -491,7 +492,6 @@ private:
     OptimizeSummary summary_;
     const HexObjective* objective_ = nullptr;
     std::optional<opt_detail::SurfaceSamples> samples_;  // the coverage ties' samples, made once
-    std::vector<std::int32_t> sample_hints_;             // where each sample's search on the quads starts
     State input_;
     State best_;    // by fewest inverted, then highest minimum
     State latest_;  // the last acceptable phase result

@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <stdexcept>
-#include <string>
 
 namespace hexsheet::opt_detail {
 namespace {
@@ -61,9 +59,7 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
 }
 
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
-                                    int threads, std::span<std::int32_t> hints) {
-    if (!hints.empty() && hints.size() != samples.points.size())
-        throw std::invalid_argument("coverage_ties: " + std::to_string(hints.size()) + " hints for " + std::to_string(samples.points.size()) + " samples");
+                                    int threads) {
     const auto& quads = constraints.coverage_quads();
     if (quads.empty() || constraints.coverage_weight() <= 0.0) return {};
 
@@ -88,8 +84,7 @@ std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints
     std::vector<PlaneTie> ties(sample_point.size());
     std::vector<std::uint8_t> keep(sample_point.size(), 0);
     tbb::parallel_for(std::size_t{0}, sample_point.size(), [&](std::size_t i) {
-        const SurfacePoint q = hints.empty() ? faces->closest(sample_point[i]) : faces->closest(sample_point[i], hints[i]);
-        if (!hints.empty()) hints[i] = q.triangle;
+        const SurfacePoint q = faces->closest(sample_point[i]);
         if (q.triangle < 0 || !(q.distance <= reach) || !(dot(q.normal, sample_normal[i]) > 0.0)) return;
         const auto& t = triangles[static_cast<std::size_t>(q.triangle)];
         // A vertex let off the surface (free) is not pulled back to it: it was freed to untangle.

@@ -5,7 +5,6 @@
 
 #include <array>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "hexsheet/hex/mesh.h"
@@ -44,11 +43,9 @@ SurfaceSamples surface_samples(const TriangleSurface& surface);
 /// unless that vertex keeps covering (VertexConstraints::keep_covering). Such a vertex, if on a
 /// coverage quad, is also tied itself to its closest point of the surface (slots all its own,
 /// weights 1, 0, 0; a quarter of its quads' areas), so it stays near the surface's tangent plane.
-/// Empty when there are no coverage quads. `hints` (one per sample, or empty): where each
-/// sample's search on the quads starts (TriangleSurface::closest), updated to what it found, so
-/// calls for the same constraints after small moves search little; -1 for none.
+/// Empty when there are no coverage quads.
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
-                                    int threads, std::span<std::int32_t> hints = {});
+                                    int threads);
 /// The same with the samples of constraints.surface() (empty without one).
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads);
 
