@@ -127,7 +127,7 @@ void register_mesh(CLI::App& app) {
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin,
                staircase = defaults.staircase_reach;
-        bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide;
+        bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
             polish = defaults.optimizer.polish_iterations;
@@ -210,6 +210,10 @@ void register_mesh(CLI::App& app) {
                         "the hex's centre (0: none)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_flag("--own-size", options->own_size,
+                      "Judge each hex in its own size (its mean edge length) while untangling and optimising, so hexes much smaller "
+                      "than the mean are not collapsed by the untangling's regularisation (always on where --refine-thin refines the "
+                      "grid)");
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
     command->add_flag("--hold-surface-nodes", options->hold_surface,
@@ -243,6 +247,7 @@ void register_mesh(CLI::App& app) {
         so.optimizer.polish_iterations = options->polish;
         so.optimizer.time_limit_seconds = options->time_limit;
         so.optimizer.progress = !global_options().quiet;
+        so.optimizer.own_size = options->own_size;
         so.check_self_intersections = !options->no_self_intersection;
         so.correct_volume = !options->no_volume_correction;
         so.tether = options->tether;

@@ -116,6 +116,7 @@ struct SolverOptions {
     std::string untangler = "regularized";
     double time_limit = 0.0;
     int threads = 0;
+    bool own_size = false;
 };
 
 void add_solver_options(CLI::App& command, SolverOptions& o) {
@@ -130,6 +131,9 @@ void add_solver_options(CLI::App& command, SolverOptions& o) {
         ->capture_default_str();
     command.add_option("--time-limit", o.time_limit, "Stop after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber)->capture_default_str();
     command.add_option("--threads", o.threads, "Threads (0: all)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    command.add_flag("--own-size", o.own_size,
+                     "Judge each hex in its own size (its mean edge length), for graded meshes: small hexes are then not collapsed by "
+                     "the untangling's regularisation");
 }
 
 /// What untangle and optimize share: read the mesh, make the constraints, run, write, report.
@@ -151,6 +155,7 @@ void apply_solver_options(const SolverOptions& in, OptimizeOptions& out) {
     out.untangle_objective = in.untangler == "knupp" ? UntangleObjective::knupp : UntangleObjective::regularized;
     out.time_limit_seconds = in.time_limit;
     out.threads = in.threads;
+    out.own_size = in.own_size;
     out.progress = !global_options().quiet;
 }
 

@@ -26,7 +26,7 @@ bool invert3(const std::array<double, 9>& w, std::array<double, 9>& out) {
 }  // namespace
 
 HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
-                           const std::vector<std::array<double, 9>>& targets, int threads)
+                           const std::vector<std::array<double, 9>>& targets, int threads, bool own_size)
     : cells_(std::move(cells)), movable_(std::move(movable)), mesh_(mesh), threads_(threads) {
     arena_ = std::make_unique<tbb::task_arena>(threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency());
     chunks_.resize(static_cast<std::size_t>(arena_->max_concurrency()));
@@ -53,6 +53,21 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
             if (!invert3(targets[static_cast<std::size_t>(cells_[i].idx())], target_inverse_[i]))
                 throw std::invalid_argument("optimize: the target matrix of cell " + std::to_string(cells_[i].idx()) +
                                             " is singular or left-handed (its determinant must be positive)");
+    }
+    if (own_size && !cells_.empty()) {
+        // Each hex in its own size: its target (the unit cube if none) scaled by its mean edge
+        // length over the length scale, so determinants, and the regularisation eps they are
+        // compared with, are in units of the hex's own size cubed.
+        if (target_inverse_.empty()) target_inverse_.assign(cells_.size(), {1, 0, 0, 0, 1, 0, 0, 0, 1});
+        for (std::size_t i = 0; i < cells_.size(); ++i) {
+            const auto& cv = mesh.cell_vertices(cells_[i]);
+            double sum = 0.0;
+            for (const auto& e : hex_tables::edge_vertices)
+                sum += length(mesh.position(cv[static_cast<std::size_t>(e[0])]) - mesh.position(cv[static_cast<std::size_t>(e[1])]));
+            const double size = sum / 12.0 / length_scale_;
+            if (!(size > 0.0) || !std::isfinite(size)) continue;  // a collapsed hex keeps the global unit
+            for (double& w : target_inverse_[i]) w /= size;
+        }
     }
 }
 

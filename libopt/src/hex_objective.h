@@ -41,8 +41,9 @@ public:
     /// `cells`: the hexes whose terms are summed. `movable`: the vertices that are variables, in
     /// variable order (3 coordinates each). Vertices of `cells` not in `movable` are constants at
     /// their current mesh positions. `targets` as in OptimizeOptions (empty or one per cell slot).
+    /// `own_size`: each hex is judged in its own size (OptimizeOptions::own_size).
     HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
-                 const std::vector<std::array<double, 9>>& targets, int threads);
+                 const std::vector<std::array<double, 9>>& targets, int threads, bool own_size = false);
 
     std::size_t variable_count() const { return 3 * movable_.size(); }
     const std::vector<Vertex>& movable() const { return movable_; }
@@ -104,7 +105,7 @@ private:
     const HexMesh& mesh_;  // connectivity is read from it (it must outlive this and not change)
     std::vector<std::int32_t> variable_of_;
     mutable std::vector<Vec3> positions_;
-    std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets
+    std::vector<std::array<double, 9>> target_inverse_;  // per cell index; empty when no targets and not own_size
     double length_scale_ = 1.0;
     int threads_ = 0;
     std::vector<std::pair<std::size_t, Vec3>> anchors_;  // (movable index, anchor in variable units)

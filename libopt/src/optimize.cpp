@@ -147,7 +147,7 @@ public:
             return summary_;
         }
         summary_.optimized_cells = sel.term_cells.size();
-        HexObjective objective(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads);
+        HexObjective objective(mesh_, std::move(sel.term_cells), std::move(sel.movable), options_.targets, options_.threads, options_.own_size);
         objective_ = &objective;
         // The tether's springs hold in every phase (untangling included: that is where whole regions
         // drift along the surface).

@@ -76,6 +76,11 @@ struct OptimizeOptions {
     /// Optional per-cell target Jacobian W (row-major 3x3, indexed by cell slot): the terms judge
     /// A W^-1 instead of A, so W is the shape a corner should have. Empty: the unit cube.
     std::vector<std::array<double, 9>> targets;
+    /// Judge each hex in its own size: its terms see A W^-1 / s, s its mean edge length at the
+    /// start over the mesh's mean, so the untangling's regularisation (an eps on determinants)
+    /// weighs a hex 27 times smaller than the mean like any other instead of letting it collapse.
+    /// The shape measures are scale-free, so on a mesh of even size this changes little.
+    bool own_size = false;
     /// Also try a start from Laplacian smoothing (of the movable vertices only) and begin from
     /// whichever of it and the input has fewer inverted hexes, then the higher minimum scaled
     /// Jacobian. Cheap (a few dozen sweeps) and often untangles perturbed meshes outright.

@@ -98,7 +98,8 @@ struct SurfaceToHexOptions {
     /// own progress on stderr when `optimizer.progress` is set or a `progress` callback is given. The pipeline's default
     /// shape phase is 60 iterations: the scaled-Jacobian polish that follows sets the minimum, and
     /// on hand.off and knot.off at 30k hexes 400 iterations gained 0.006 and 0.002 of it for 4-5x
-    /// the time.
+    /// the time. Its `own_size` is turned on where the grid is refined (refine_thin): a graded
+    /// mesh's hexes differ in size by design.
     OptimizeOptions optimizer = [] {
         OptimizeOptions o;
         o.max_iterations = 60;
