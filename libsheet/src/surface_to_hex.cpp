@@ -352,7 +352,10 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     say("diagnose: " + count_text(diag.triangles) + " triangles, " + (diag.closed() ? "closed" : "open") + ", " +
         (diag.manifold() ? "manifold" : "non-manifold"));
 
-    const WindingNumber winding(surface->points(), surface->triangles());
+    // Held until the classification, the last stage that needs it: it is released (with the
+    // classification) before the sheets and the optimiser, the peak of the run.
+    std::optional<WindingNumber> winding_holder(std::in_place, surface->points(), surface->triangles());
+    const WindingNumber& winding = *winding_holder;
 
     // --- grid ---
     detail::StageClock clock_grid("grid");
@@ -438,6 +441,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         say("staircase: " + count_text(smoothing.removed) + " one-cell bumps removed, " + count_text(smoothing.added) + " dents filled");
     }
     ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
+    classes = CellClassification{};
+    winding_holder.reset();
     report.repair_added = repair.added;
     report.repair_removed = repair.removed;
     if (!repair.manifold())
