@@ -8,12 +8,12 @@ namespace hexsheet {
 
 Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max, double volume, double area, const TriangleSurface& surface,
                                         const WindingNumber& winding, const BackgroundGridOptions& options, double thin_cells, int threads,
-                                        const std::function<void(const std::string&)>& say) {
+                                        const std::function<void(const std::string&)>& say, const GridBand* band) {
     const double target = static_cast<double>(std::max<std::size_t>(options.target_hexes, 1));
     BackgroundGridOptions grid_options = options;
     auto attempt = [&](double size) -> Result<AdaptiveGrid> {
         grid_options.size = size;
-        auto grid = make_background_grid(box_min, box_max, volume, area, grid_options);
+        auto grid = make_background_grid(box_min, box_max, volume, area, grid_options, band);
         if (!grid) return grid.error();
         AdaptiveGrid a;
         a.thin = mark_thin_parts(*grid, surface, thin_cells * grid->size);

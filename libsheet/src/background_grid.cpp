@@ -89,8 +89,10 @@ Result<BackgroundGrid> make_background_grid(const Vec3& box_min, const Vec3& box
     const Vec3 half{nx * h * 0.5, ny * h * 0.5, nz * h * 0.5};
     grid.lo = centre - half;
     grid.hi = centre + half;
-    if (band) grid.mesh = make_grid_part(grid.nx, grid.ny, grid.nz, grid.lo, grid.hi, band_cells(grid, *band));
-    else grid.mesh = make_grid(grid.nx, grid.ny, grid.nz, grid.lo, grid.hi);
+    if (band) {
+        grid.built = band_cells(grid, *band);
+        grid.mesh = make_grid_part(grid.nx, grid.ny, grid.nz, grid.lo, grid.hi, grid.built);
+    } else grid.mesh = make_grid(grid.nx, grid.ny, grid.nz, grid.lo, grid.hi);
     return grid;
 }
 

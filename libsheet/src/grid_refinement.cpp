@@ -235,12 +235,13 @@ RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> ma
     for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
             for (int i = 0; i < nx; ++i) {
+                const std::int32_t cell = static_cast<std::int32_t>(i + nx * (j + ny * k));
+                if (!grid.built.empty() && !grid.built[static_cast<std::size_t>(cell)]) continue;
                 const std::uint8_t mask = cell_mask(nx, ny, marks, i, j, k);
                 const RefinementTemplate kind = t.kind[mask];
                 if (kind == RefinementTemplate::full) ++out.refined_cells;
                 if (kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face) ++out.transition_cells;
                 const bool transition = kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face;
-                const std::int32_t cell = static_cast<std::int32_t>(i + nx * (j + ny * k));
                 for (const Hex& h : t.hexes[mask]) {
                     out.transition_of.push_back(transition ? cell : -1);
                     std::array<Vertex, 8> v;

@@ -376,9 +376,13 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             const Vec3 e = (diag.box_max - diag.box_min) * (1.0 + grid_options.margin);
             grid_options.size = std::cbrt(e.x * e.y * e.z / static_cast<double>(std::max<std::size_t>(options.target_hexes, 1)));
         }
+        // The solid needs only the cells in or near it (the rest of the box is outside, far from
+        // the surface); keeping both sides needs the whole box.
+        const GridBand band{*surface, winding, options.grid_band};
+        const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
         if (options.refine_thin > 0.0 && options.keep == KeepSides::inside) {
             auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding, grid_options, options.refine_thin,
-                                               options.threads, say);
+                                               options.threads, say, banded ? &band : nullptr);
             if (!adaptive) return adaptive.error();
             report.size = adaptive->grid.size;
             if (adaptive->refined) {
@@ -393,9 +397,6 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                 mesh = std::move(adaptive->grid.mesh);
             }
         } else {
-            // Keeping both sides needs the whole box; the solid only the cells in or near it.
-            const GridBand band{*surface, winding, options.grid_band};
-            const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
             auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options, banded ? &band : nullptr);
             if (!grid) return grid.error();
             report.size = grid->size;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -184,6 +185,47 @@ TEST(GridRefinement, AFullyMarkedCellBecomes27CubesOfAThird) {
                                                  hex_scaled_jacobian(r.mesh.cell_points(c)) > 1 - 1e-12;
     EXPECT_GE(small_cubes, 27u + 6u * 9u + 12u * 3u + 8u);
     EXPECT_TRUE(check(r.mesh).ok());
+}
+
+// A grid with only some cells built (a band's, see GridBand) refines to the whole refined grid
+// less the hexes of the cells not built: templates depend on their own cell's marks only.
+TEST(GridRefinement, CellsTheGridDidNotBuildAreLeftOutAndTheRestIsUnchanged) {
+    std::mt19937 rng(11);
+    for (int trial = 0; trial < 6; ++trial) {
+        const int nx = 4, ny = 3, nz = 3;
+        const BackgroundGrid whole = unit_grid(nx, ny, nz);
+        std::vector<std::uint8_t> marks(static_cast<std::size_t>((nx + 1) * (ny + 1) * (nz + 1)), 0);
+        std::bernoulli_distribution mark(0.25), keep(0.6);
+        for (auto& m : marks) m = mark(rng);
+        BackgroundGrid part = whole;
+        part.built.resize(static_cast<std::size_t>(nx * ny * nz));
+        for (auto& b : part.built) b = keep(rng);
+        const RefinedGrid all = refine_grid(whole, marks);
+        const RefinedGrid some = refine_grid(part, marks);
+        SCOPED_TRACE("trial " + std::to_string(trial));
+        // (Not check(): a random mask leaves cells touching along an edge only, a non-manifold
+        // boundary that the band's blocks never make.)
+        ASSERT_EQ(some.transition_of.size(), some.mesh.cell_count());
+        // Each hex as its sorted corner positions (on the 1/36 lattice, so exact after rounding).
+        auto key = [](const HexMesh& m, Cell c) {
+            std::array<std::array<long, 3>, 8> k;
+            const auto pts = m.cell_points(c);
+            for (std::size_t i = 0; i < 8; ++i) k[i] = {std::lround(pts[i].x * 36), std::lround(pts[i].y * 36), std::lround(pts[i].z * 36)};
+            std::sort(k.begin(), k.end());
+            return k;
+        };
+        std::vector<std::array<std::array<long, 3>, 8>> expected, got;
+        for (Cell c : all.mesh.cells()) {
+            const Vec3 centre = all.mesh.cell_centre(c);
+            const int i = static_cast<int>(std::floor(centre.x)), j = static_cast<int>(std::floor(centre.y)), k = static_cast<int>(std::floor(centre.z));
+            if (part.built[static_cast<std::size_t>(i + nx * (j + ny * k))]) expected.push_back(key(all.mesh, c));
+        }
+        for (Cell c : some.mesh.cells()) got.push_back(key(some.mesh, c));
+        std::sort(expected.begin(), expected.end());
+        std::sort(got.begin(), got.end());
+        EXPECT_EQ(got, expected);
+        EXPECT_LT(got.size(), all.mesh.cell_count());
+    }
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ struct GridBand {
 struct BackgroundGrid {
     /// The cells of the grid (all of them, or those of the band in the grid's order).
     HexMesh mesh;
+    /// With a band: per cell i + nx(j + ny k), 1 where the cell was built (band_cells). Empty:
+    /// every cell was.
+    std::vector<std::uint8_t> built;
     int nx = 0, ny = 0, nz = 0;
     double size = 0.0;
     Vec3 lo, hi;

@@ -50,7 +50,9 @@ struct RefinedGrid {
 
 /// The grid with every cell replaced by the template of its marked nodes (see above), after
 /// closing the marks. The new nodes lie on a lattice of 1/36 of a cell, so templates that share a
-/// face share its nodes exactly. Only grid.nx, ny, nz, size and lo are read (make_grid's cubes).
+/// face share its nodes exactly. Only grid.nx, ny, nz, size, lo and built are read (make_grid's
+/// cubes): a cell the grid did not build (a band's, see GridBand) is left out, and the rest is
+/// the whole refined grid less that cell's hexes (each face is split by its own marks only).
 /// Precondition: marks as for close_refinement_marks. Cost: linear in the result.
 RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> marks);
 

@@ -50,8 +50,8 @@ struct SurfaceToHexOptions {
     /// parts get cells of a third. 0: a uniform grid. Not applied (a note says so) to a given
     /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
-    /// With KeepSides::inside and a uniform grid, only the grid's cells inside the surface or
-    /// within this many cells of it are built (GridBand; the rest of the box is outside, far from
+    /// With KeepSides::inside, only the grid's cells inside the surface or within this many cells
+    /// of it are built, refined or not (GridBand; the rest of the box is outside, far from
     /// the surface, and would be cut away): the same mesh for a fraction of the memory and time.
     /// 0 or less: the whole box.
     double grid_band = 3.0;

@@ -50,10 +50,11 @@ struct AdaptiveGrid {
 /// surface area, nine times as many on the area in the refined boxes. With options.size 0 the
 /// cell size is searched (secant steps on log size against log estimate, five grids at most) for
 /// an estimate within 5 % of options.target_hexes, the closest kept: refined parts cost hexes
-/// that the rest of the model gives up. `say` gets a line per grid tried. Errors: as
-/// make_background_grid.
+/// that the rest of the model gives up. With a band only the band's cells are built, coarse and
+/// refined (see GridBand; the band is in cells of the coarse grid). `say` gets a line per grid
+/// tried. Errors: as make_background_grid.
 Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max, double volume, double area, const TriangleSurface& surface,
                                         const WindingNumber& winding, const BackgroundGridOptions& options, double thin_cells, int threads,
-                                        const std::function<void(const std::string&)>& say);
+                                        const std::function<void(const std::string&)>& say, const GridBand* band = nullptr);
 
 }  // namespace hexsheet
