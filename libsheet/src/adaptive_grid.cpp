@@ -17,11 +17,14 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
         if (!grid) return grid.error();
         AdaptiveGrid a;
         a.thin = mark_thin_parts(*grid, surface, thin_cells * grid->size);
-        if (a.thin.marked_cells > 0) a.refined = refine_grid(*grid, a.thin.marks);
-        const HexMesh& mesh = a.refined ? a.refined->mesh : grid->mesh;
+        // A trial is sized by the centres of the hexes its refinement would make; only the grid
+        // chosen is refined (below).
         std::vector<Vec3> centres;
-        centres.reserve(mesh.cell_count());
-        for (Cell c : mesh.cells()) centres.push_back(mesh.cell_centre(c));
+        if (a.thin.marked_cells > 0) centres = refined_hex_centres(*grid, a.thin.marks);
+        else {
+            centres.reserve(grid->mesh.cell_count());
+            for (Cell c : grid->mesh.cells()) centres.push_back(grid->mesh.cell_centre(c));
+        }
         const std::vector<double> w = winding.at(centres, threads);
         const double h = grid->size;
         a.estimated_hexes = static_cast<double>(std::count_if(w.begin(), w.end(), [](double x) { return x > 0.5; })) +
@@ -31,15 +34,19 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
     };
     auto describe = [](const AdaptiveGrid& a) {
         return std::to_string(a.grid.nx) + " x " + std::to_string(a.grid.ny) + " x " + std::to_string(a.grid.nz) + " cubes of size " +
-               std::to_string(a.grid.size) + ", " + std::to_string(a.refined ? a.refined->refined_cells : 0) + " refined in 27: about " +
+               std::to_string(a.grid.size) + ", " + std::to_string(a.thin.marked_cells) + " in thin parts: about " +
                std::to_string(static_cast<long long>(a.estimated_hexes)) + " hexes";
+    };
+    auto finish = [](Result<AdaptiveGrid> a) {
+        if (a && a->thin.marked_cells > 0) a->refined = refine_grid(a->grid, a->thin.marks);
+        return a;
     };
     const double first_size = options.size > 0.0 ? options.size : size_for_target_hexes(volume, area, options.target_hexes);
     auto best = attempt(first_size);
     if (!best) return best.error();
     best->rounds = 1;
     say("grid: " + describe(*best));
-    if (options.size > 0.0 || !best->refined) return best;
+    if (options.size > 0.0 || best->thin.marked_cells == 0) return finish(std::move(best));
     double h0 = best->grid.size, e0 = best->estimated_hexes;
     double h1 = h0 * std::sqrt(e0 / target);  // a first step: coarser cells also find more of the model thin
     for (int round = 1; round < 5; ++round) {
@@ -58,7 +65,7 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
         e0 = e1;
         h1 = h1 * step;
     }
-    return best;
+    return finish(std::move(best));
 }
 
 }  // namespace hexsheet

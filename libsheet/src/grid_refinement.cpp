@@ -216,11 +216,41 @@ std::size_t close_refinement_marks(int nx, int ny, int nz, std::vector<std::uint
     return added;
 }
 
-RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> marks) {
+namespace {
+
+// Calls hex(cell, kind, lattice corners) for every hex of the refined grid, cell by cell in the
+// grid's order, after closing the marks; cells the grid did not build are skipped. Returns the
+// closure's count.
+template <class HexFn>
+std::size_t for_each_refined_hex(const BackgroundGrid& grid, std::vector<std::uint8_t>& marks, HexFn&& hex) {
     const Table& t = table();
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+    const std::size_t closed = close_refinement_marks(nx, ny, nz, marks);
+    for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i) {
+                const std::int32_t cell = static_cast<std::int32_t>(i + nx * (j + ny * k));
+                if (!grid.built.empty() && !grid.built[static_cast<std::size_t>(cell)]) continue;
+                const std::uint8_t mask = cell_mask(nx, ny, marks, i, j, k);
+                const RefinementTemplate kind = t.kind[mask];
+                for (const Hex& h : t.hexes[mask]) {
+                    std::array<std::array<int, 3>, 8> corners;
+                    for (std::size_t c = 0; c < 8; ++c) corners[c] = {L * i + h[c][0], L * j + h[c][1], L * k + h[c][2]};
+                    hex(cell, kind, corners);
+                }
+            }
+    return closed;
+}
+
+bool is_transition(RefinementTemplate kind) {
+    return kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face;
+}
+
+}  // namespace
+
+RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> marks) {
+    const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
     RefinedGrid out;
-    out.closure_marked = close_refinement_marks(nx, ny, nz, marks);
     const std::uint64_t sx = static_cast<std::uint64_t>(L) * static_cast<std::uint64_t>(nx) + 1;
     const std::uint64_t sy = static_cast<std::uint64_t>(L) * static_cast<std::uint64_t>(ny) + 1;
     const double step = grid.size / L;
@@ -232,26 +262,30 @@ RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> ma
         if (fresh) it->second = out.mesh.add_vertex({grid.lo.x + X * step, grid.lo.y + Y * step, grid.lo.z + Z * step});
         return it->second;
     };
-    for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i) {
-                const std::int32_t cell = static_cast<std::int32_t>(i + nx * (j + ny * k));
-                if (!grid.built.empty() && !grid.built[static_cast<std::size_t>(cell)]) continue;
-                const std::uint8_t mask = cell_mask(nx, ny, marks, i, j, k);
-                const RefinementTemplate kind = t.kind[mask];
-                if (kind == RefinementTemplate::full) ++out.refined_cells;
-                if (kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face) ++out.transition_cells;
-                const bool transition = kind == RefinementTemplate::node || kind == RefinementTemplate::edge || kind == RefinementTemplate::face;
-                for (const Hex& h : t.hexes[mask]) {
-                    out.transition_of.push_back(transition ? cell : -1);
-                    std::array<Vertex, 8> v;
-                    for (int c = 0; c < 8; ++c)
-                        v[static_cast<std::size_t>(c)] = vertex(L * i + h[static_cast<std::size_t>(c)][0], L * j + h[static_cast<std::size_t>(c)][1],
-                                                                L * k + h[static_cast<std::size_t>(c)][2]);
-                    out.mesh.add_cell(v);
-                }
-            }
+    std::int32_t last_cell = -1;
+    out.closure_marked = for_each_refined_hex(grid, marks, [&](std::int32_t cell, RefinementTemplate kind, const std::array<std::array<int, 3>, 8>& corners) {
+        if (cell != last_cell) {
+            last_cell = cell;
+            if (kind == RefinementTemplate::full) ++out.refined_cells;
+            if (is_transition(kind)) ++out.transition_cells;
+        }
+        out.transition_of.push_back(is_transition(kind) ? cell : -1);
+        std::array<Vertex, 8> v;
+        for (std::size_t c = 0; c < 8; ++c) v[c] = vertex(corners[c][0], corners[c][1], corners[c][2]);
+        out.mesh.add_cell(v);
+    });
     return out;
+}
+
+std::vector<Vec3> refined_hex_centres(const BackgroundGrid& grid, std::vector<std::uint8_t> marks) {
+    std::vector<Vec3> centres;
+    const double step = grid.size / L;
+    for_each_refined_hex(grid, marks, [&](std::int32_t, RefinementTemplate, const std::array<std::array<int, 3>, 8>& corners) {
+        Vec3 sum{0, 0, 0};
+        for (const auto& c : corners) sum = sum + Vec3{double(c[0]), double(c[1]), double(c[2])};
+        centres.push_back(grid.lo + sum * (step / 8.0));
+    });
+    return centres;
 }
 
 }  // namespace hexsheet

@@ -225,6 +225,12 @@ TEST(GridRefinement, CellsTheGridDidNotBuildAreLeftOutAndTheRestIsUnchanged) {
         std::sort(got.begin(), got.end());
         EXPECT_EQ(got, expected);
         EXPECT_LT(got.size(), all.mesh.cell_count());
+        // The centres the sizing uses are those of the hexes made, in their order.
+        const std::vector<Vec3> centres = refined_hex_centres(part, marks);
+        ASSERT_EQ(centres.size(), some.mesh.cell_count());
+        double worst = 0.0;
+        for (Cell c : some.mesh.cells()) worst = std::max(worst, length(centres[static_cast<std::size_t>(c.idx())] - some.mesh.cell_centre(c)));
+        EXPECT_LT(worst, 1e-12);
     }
 }
 

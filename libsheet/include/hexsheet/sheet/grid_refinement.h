@@ -56,4 +56,8 @@ struct RefinedGrid {
 /// Precondition: marks as for close_refinement_marks. Cost: linear in the result.
 RefinedGrid refine_grid(const BackgroundGrid& grid, std::vector<std::uint8_t> marks);
 
+/// The vertex centroids of the hexes refine_grid(grid, marks) makes, in its cell order, without
+/// making them: what sizing a refined grid needs (make_adaptive_grid) at a fraction of the memory.
+std::vector<Vec3> refined_hex_centres(const BackgroundGrid& grid, std::vector<std::uint8_t> marks);
+
 }  // namespace hexsheet
