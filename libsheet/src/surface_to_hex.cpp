@@ -573,7 +573,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         // On a refined grid the hexes differ in size by design (a third of a cell, and less in the
         // sheets over them): each is judged in its own size, or the untangling's regularisation,
         // set in the mean edge length, lets clusters of small hexes collapse (docs/benchmarks.md).
-        optimizer.own_size = optimizer.own_size || report.refined_cells > 0;
+        optimizer.own_size = optimizer.own_size || report.refined_cells > 0 || report.transition_cells > 0;
         // Untangling works through the mean-ratio barrier whatever the shape objective: with the
         // condition number as the barrier bunny00's 80 placed inverted hexes stayed inverted.
         std::optional<OptimizeSummary> untangled;

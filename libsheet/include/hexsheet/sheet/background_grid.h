@@ -30,7 +30,7 @@ struct BackgroundGridOptions {
 /// The part of the grid a solid mesh of a surface can need: the cells inside the surface and
 /// those within `cells` cell sizes of it. The rest of the box (outside and far from the surface)
 /// is not built: memory and time then follow the solid, not its bounding box (a long diagonal
-/// model fills a few percent of its box).
+/// model fills little of its box: dino's 118,000 hexes at 120k come from 1.29M cubes).
 struct GridBand {
     const TriangleSurface& surface;
     const WindingNumber& winding;
