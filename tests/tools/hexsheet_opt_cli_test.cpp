@@ -485,6 +485,44 @@ TEST(HexsheetOptCli, OptimizeOnASurface) {
     EXPECT_GT(after.mean, before.mean);
 }
 
+// --own-size on a mesh of two sizes (the tangled grid and a copy of it at 1/20 the size, apart):
+// both ways untangle and optimize leave it untangled with the boundary held, and optimize gives
+// other points with it than without, so the flag reaches the optimiser. untangle's Laplacian start
+// untangles this mesh by itself, so there the optimiser has nothing to do and the points are the
+// same. (That each hex is judged in its own size is tested in tests/opt/own_size_test.cpp.)
+TEST(HexsheetOptCli, OwnSizeIsPassedToTheOptimiser) {
+    auto dir = temp_dir();
+    VtkMesh input = tangled_grid();
+    const VtkMesh big = input;
+    const int offset = static_cast<int>(big.points.size());
+    for (const Point& p : big.points) input.points.push_back({2.0 + 0.05 * p[0], 0.05 * p[1], 0.05 * p[2]});
+    for (Hex h : big.hexes) {
+        for (int& v : h) v += offset;
+        input.hexes.push_back(h);
+    }
+    ASSERT_GT(quality(input).inverted, 0);
+    const std::string in = (dir / "two_sizes.vtk").string();
+    write_ascii_vtk(in, input);
+    for (const std::string command : {"untangle", "optimize"}) {
+        std::vector<VtkMesh> outputs;
+        for (const std::string flag : {"", " --own-size"}) {
+            const std::string out = (dir / (command + (flag.empty() ? "_plain" : "_own") + ".vtk")).string();
+            auto j = run_json(command + " " + in + " -o " + out + " --fix-boundary" + flag);
+            EXPECT_EQ(j["after"]["inverted"].get<int>(), 0) << command << flag;
+            outputs.push_back(read_ascii_vtk(out));
+            const VtkMesh& output = outputs.back();
+            ASSERT_EQ(output.points.size(), input.points.size()) << command << flag;
+            EXPECT_EQ(quality(output).inverted, 0) << command << flag;
+            for (std::size_t v = 0; v < input.points.size(); ++v)
+                if (is_boundary_vertex(grid_n, static_cast<int>(v % static_cast<std::size_t>(offset))))
+                    EXPECT_EQ(output.points[v], input.points[v]) << command << flag << ": boundary vertex " << v << " moved";
+        }
+        std::size_t differ = 0;
+        for (std::size_t v = 0; v < input.points.size(); ++v) differ += outputs[0].points[v] != outputs[1].points[v];
+        if (command == std::string("optimize")) EXPECT_GT(differ, 0u) << command << ": --own-size changed nothing";
+    }
+}
+
 TEST(HexsheetOptCli, SmoothMethods) {
     auto dir = temp_dir();
     VtkMesh input = tangled_grid();
