@@ -126,6 +126,7 @@ void register_mesh(CLI::App& app) {
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin,
+               refine_budget = defaults.refine_budget,
                staircase = defaults.staircase_reach;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size;
         std::size_t cells = defaults.target_hexes;
@@ -195,6 +196,11 @@ void register_mesh(CLI::App& app) {
                         "both)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--refine-budget", options->refine_budget,
+                        "With --refine-thin: the hexes the refinement may add, as a share of --cells; the thin parts worth most area "
+                        "per hex are refined first, so the rest of the model keeps cells near a uniform grid's size (experimental; 0: no limit)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_option("--quality-floor", options->quality_floor,
                         "Hexes still below this scaled Jacobian after optimising get their surface nodes let off the surface (still "
                         "tied to it) and are optimised again (0: never)")
@@ -257,6 +263,7 @@ void register_mesh(CLI::App& app) {
         so.cover_reach = options->cover_reach;
         so.quality_floor = options->quality_floor;
         so.refine_thin = options->refine_thin;
+        so.refine_budget = options->refine_budget;
         so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;

@@ -7,7 +7,7 @@
 namespace hexsheet {
 
 Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max, double volume, double area, const TriangleSurface& surface,
-                                        const WindingNumber& winding, const BackgroundGridOptions& options, double thin_cells, int threads,
+                                        const WindingNumber& winding, const BackgroundGridOptions& options, const ThinRefinement& refinement, int threads,
                                         const std::function<void(const std::string&)>& say, const GridBand* band) {
     const double target = static_cast<double>(std::max<std::size_t>(options.target_hexes, 1));
     BackgroundGridOptions grid_options = options;
@@ -16,7 +16,8 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
         auto grid = make_background_grid(box_min, box_max, volume, area, grid_options, band);
         if (!grid) return grid.error();
         AdaptiveGrid a;
-        a.thin = mark_thin_parts(*grid, surface, thin_cells * grid->size);
+        a.thin = mark_thin_parts(*grid, surface, refinement.thin_cells * grid->size);
+        if (refinement.budget > 0.0 && a.thin.boxes > 0) fit_refinement_budget(a.thin, *grid, winding, refinement.budget * target, threads);
         // A trial is sized by the centres of the hexes its refinement would make; only the grid
         // chosen is refined (below).
         std::vector<Vec3> centres;
@@ -34,8 +35,9 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
     };
     auto describe = [](const AdaptiveGrid& a) {
         return std::to_string(a.grid.nx) + " x " + std::to_string(a.grid.ny) + " x " + std::to_string(a.grid.nz) + " cubes of size " +
-               std::to_string(a.grid.size) + ", " + std::to_string(a.thin.marked_cells) + " in thin parts: about " +
-               std::to_string(static_cast<long long>(a.estimated_hexes)) + " hexes";
+               std::to_string(a.grid.size) + ", " + std::to_string(a.thin.marked_cells) + " in thin parts to refine" +
+               (a.thin.dropped_boxes > 0 ? " (" + std::to_string(a.thin.dropped_boxes) + " boxes of them left out, over the budget)" : std::string()) +
+               ": about " + std::to_string(static_cast<long long>(a.estimated_hexes)) + " hexes";
     };
     auto finish = [](Result<AdaptiveGrid> a) {
         if (a && a->thin.marked_cells > 0) a->refined = refine_grid(a->grid, a->thin.marks);

@@ -353,9 +353,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         (diag.manifold() ? "manifold" : "non-manifold"));
 
     // Held until the classification, the last stage that needs it: it is released (with the
-    // classification) before the sheets and the optimiser, the peak of the run.
-    std::optional<WindingNumber> winding_holder(std::in_place, surface->points(), surface->triangles());
-    const WindingNumber& winding = *winding_holder;
+    // classification) before the sheets and the optimiser, the peak of the run. Reached through
+    // value() only, so a use after the release throws instead of reading freed memory.
+    std::optional<WindingNumber> winding(std::in_place, surface->points(), surface->triangles());
 
     // --- grid ---
     detail::StageClock clock_grid("grid");
@@ -378,13 +378,18 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         }
         // The solid needs only the cells in or near it (the rest of the box is outside, far from
         // the surface); keeping both sides needs the whole box.
-        const GridBand band{*surface, winding, options.grid_band};
+        const GridBand band{*surface, winding.value(), options.grid_band};
         const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
         if (options.refine_thin > 0.0 && options.keep == KeepSides::inside) {
-            auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding, grid_options, options.refine_thin,
+            auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding.value(), grid_options,
+                                               ThinRefinement{options.refine_thin, options.refine_budget},
                                                options.threads, say, banded ? &band : nullptr);
             if (!adaptive) return adaptive.error();
             report.size = adaptive->grid.size;
+            if (adaptive->thin.dropped_boxes > 0)
+                report.notes.push_back(count_text(adaptive->thin.dropped_boxes) + " of the " +
+                                       count_text(adaptive->thin.dropped_boxes + adaptive->thin.boxes) +
+                                       " thin parts were not refined: refining them would add more hexes than the budget allows (refine_budget)");
             if (adaptive->refined) {
                 report.refined_cells = adaptive->refined->refined_cells;
                 report.transition_cells = adaptive->refined->transition_cells;
@@ -415,7 +420,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
 
     // --- classify ---
     detail::StageClock clock_classify("classify");
-    CellClassification classes = classify_cells(mesh, *surface, winding, options.group, options.threads);
+    CellClassification classes = classify_cells(mesh, *surface, winding.value(), options.group, options.threads);
     if (!transition_of.empty()) group_transition_templates(mesh, transition_of, classes);
     report.crossed_hexes = classes.crossed_count;
     report.inside_hexes = classes.inside_count;
@@ -443,7 +448,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     }
     ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
     classes = CellClassification{};
-    winding_holder.reset();
+    winding.reset();
     report.repair_added = repair.added;
     report.repair_removed = repair.removed;
     if (!repair.manifold())

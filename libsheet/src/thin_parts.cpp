@@ -11,7 +11,6 @@ namespace hexsheet {
 ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
     ThinPartMarks out;
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
-    out.marks.assign(static_cast<std::size_t>(nx + 1) * static_cast<std::size_t>(ny + 1) * static_cast<std::size_t>(nz + 1), 0);
     const auto points = surface.points();
     const auto triangles = surface.triangles();
     const double half = 0.5 * thickness;
@@ -52,19 +51,17 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
         if (!thin[static_cast<std::size_t>(cell)]) cells.push_back(cell);
         thin[static_cast<std::size_t>(cell)] = 1;
     }
-    struct Box {
-        std::array<int, 3> lo, hi;
-    };
     auto ijk = [&](std::int64_t cell) {
         return std::array<int, 3>{static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (static_cast<std::int64_t>(nx) * ny))};
     };
-    std::vector<Box> boxes;
+    std::vector<ThinBox> boxes;
     {
         std::vector<std::int32_t> group(thin.size(), -1);
         for (std::int64_t seed : cells) {
             if (group[static_cast<std::size_t>(seed)] >= 0) continue;
             const std::int32_t id = static_cast<std::int32_t>(boxes.size());
-            Box box{ijk(seed), ijk(seed)};
+            ThinBox box;
+            box.lo = box.hi = ijk(seed);
             std::vector<std::int64_t> stack{seed};
             group[static_cast<std::size_t>(seed)] = id;
             while (!stack.empty()) {
@@ -88,7 +85,7 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
             boxes.push_back(box);
         }
     }
-    auto near = [](const Box& a, const Box& b) {
+    auto near = [](const ThinBox& a, const ThinBox& b) {
         for (std::size_t x = 0; x < 3; ++x)
             if (b.lo[x] > a.hi[x] + 2 || a.lo[x] > b.hi[x] + 2) return false;
         return true;
@@ -107,29 +104,98 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
                 break;
             }
     }
-    out.boxes = boxes.size();
-    for (const Box& box : boxes) {
-        out.marked_cells += static_cast<std::size_t>(box.hi[0] - box.lo[0] + 1) * static_cast<std::size_t>(box.hi[1] - box.lo[1] + 1) *
-                            static_cast<std::size_t>(box.hi[2] - box.lo[2] + 1);
-        for (int k = box.lo[2]; k <= box.hi[2] + 1; ++k)  // nodes, one more than cells
-            for (int j = box.lo[1]; j <= box.hi[1] + 1; ++j)
-                for (int i = box.lo[0]; i <= box.hi[0] + 1; ++i)
-                    out.marks[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx + 1) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny + 1) * static_cast<std::size_t>(k))] = 1;
-    }
+    // Each triangle counts in the box holding its centre.
     for (std::size_t t = 0; t < triangles.size(); ++t) {
         const auto& tri = triangles[t];
         const Vec3 a = points[static_cast<std::size_t>(tri[0])], b = points[static_cast<std::size_t>(tri[1])], c = points[static_cast<std::size_t>(tri[2])];
         const Vec3 g = ((a + b + c) / 3.0 - grid.lo) / grid.size;
         const std::array<double, 3> x{std::floor(g.x), std::floor(g.y), std::floor(g.z)};
-        for (const Box& box : boxes) {
+        for (ThinBox& box : boxes) {
             bool in = true;
             for (std::size_t d = 0; d < 3 && in; ++d) in = x[d] >= box.lo[d] && x[d] <= box.hi[d];
             if (!in) continue;
-            out.boxed_area += 0.5 * length(cross(b - a, c - a));
+            const double area = 0.5 * length(cross(b - a, c - a));
+            box.area += area;
+            if (cell_of[t] >= 0) {
+                ++box.thin_samples;
+                box.thin_area += area;
+            }
             break;
         }
     }
+    out.box_list = std::move(boxes);
+    mark_boxes(out, grid);
     return out;
+}
+
+std::size_t ThinBox::cells() const {
+    return static_cast<std::size_t>(hi[0] - lo[0] + 1) * static_cast<std::size_t>(hi[1] - lo[1] + 1) * static_cast<std::size_t>(hi[2] - lo[2] + 1);
+}
+
+void mark_boxes(ThinPartMarks& thin, const BackgroundGrid& grid) {
+    const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+    thin.marks.assign(static_cast<std::size_t>(nx + 1) * static_cast<std::size_t>(ny + 1) * static_cast<std::size_t>(nz + 1), 0);
+    thin.boxes = thin.box_list.size();
+    thin.marked_cells = 0;
+    thin.boxed_area = 0.0;
+    for (const ThinBox& box : thin.box_list) {
+        thin.marked_cells += box.cells();
+        thin.boxed_area += box.area;
+        for (int k = box.lo[2]; k <= box.hi[2] + 1; ++k)  // nodes, one more than cells
+            for (int j = box.lo[1]; j <= box.hi[1] + 1; ++j)
+                for (int i = box.lo[0]; i <= box.hi[0] + 1; ++i)
+                    thin.marks[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx + 1) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny + 1) * static_cast<std::size_t>(k))] = 1;
+    }
+}
+
+double fit_refinement_budget(ThinPartMarks& thin, const BackgroundGrid& grid, const WindingNumber& winding, double max_added, int threads) {
+    // Each box's cells and the shell of cells around it, by the winding number at their centres.
+    // A box's cell inside adds 26 hexes; a shell cell's template adds 21 where it shares a face with
+    // the box, 10 an edge, 3 a node.
+    std::vector<Vec3> centres;
+    std::vector<double> added_by;  // per centre
+    for (const ThinBox& box : thin.box_list)
+        for (int k = box.lo[2] - 1; k <= box.hi[2] + 1; ++k)
+            for (int j = box.lo[1] - 1; j <= box.hi[1] + 1; ++j)
+                for (int i = box.lo[0] - 1; i <= box.hi[0] + 1; ++i) {
+                    const int outside = (i < box.lo[0] || i > box.hi[0]) + (j < box.lo[1] || j > box.hi[1]) + (k < box.lo[2] || k > box.hi[2]);
+                    centres.push_back(grid.lo + Vec3{i + 0.5, j + 0.5, k + 0.5} * grid.size);
+                    added_by.push_back(outside == 0 ? 26.0 : outside == 1 ? 21.0 : outside == 2 ? 10.0 : 3.0);
+                }
+    const std::vector<double> w = winding.at(centres, threads);
+    const double h = grid.size;
+    std::vector<double> cost(thin.box_list.size());
+    std::size_t at = 0;
+    for (std::size_t b = 0; b < thin.box_list.size(); ++b) {
+        const ThinBox& box = thin.box_list[b];
+        const std::size_t n = static_cast<std::size_t>(box.hi[0] - box.lo[0] + 3) * static_cast<std::size_t>(box.hi[1] - box.lo[1] + 3) *
+                              static_cast<std::size_t>(box.hi[2] - box.lo[2] + 3);
+        double inside = 0.0;
+        for (std::size_t c = at; c < at + n; ++c)
+            if (w[c] > 0.5) inside += added_by[c];
+        at += n;
+        cost[b] = inside + 1.5 * 8.0 * box.area / (h * h);
+    }
+    std::vector<std::size_t> order(thin.box_list.size());
+    for (std::size_t b = 0; b < order.size(); ++b) order[b] = b;
+    // Worth per hex, best first; ties (and costless boxes) by index, so the choice is reproducible.
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return thin.box_list[a].thin_area * std::max(cost[b], 1.0) > thin.box_list[b].thin_area * std::max(cost[a], 1.0);
+    });
+    std::vector<std::uint8_t> keep(order.size(), 0);
+    double added = 0.0;
+    for (std::size_t b : order) {
+        if (max_added > 0.0 && added + cost[b] > max_added) continue;  // a smaller box further on may still fit
+        keep[b] = 1;
+        added += cost[b];
+    }
+    std::vector<ThinBox> kept;
+    for (std::size_t b = 0; b < keep.size(); ++b)
+        if (keep[b]) kept.push_back(thin.box_list[b]);
+    thin.dropped_boxes += thin.box_list.size() - kept.size();
+    thin.box_list = std::move(kept);
+    mark_boxes(thin, grid);
+    return added;
 }
 
 }  // namespace hexsheet

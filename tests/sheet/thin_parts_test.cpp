@@ -74,6 +74,71 @@ TEST(ThinParts, ANarrowGapIsFoundWhereItsWallsFaceEachOther) {
                 }
 }
 
+// A thin disc above two balls with a narrow gap between them: two boxes to refine. The disc's box
+// is nearly all thin surface and holds few cells inside; the gap's box holds a few thin triangles
+// and the balls' cells around them.
+TriangleArrays disc_over_a_gap() {
+    TriangleArrays t = cases::icosphere(4, 1.0), right = cases::icosphere(4, 1.0), top = disc(0.05);
+    for (Vec3& p : t.points) p.x -= 1.03;
+    auto append = [&t](const TriangleArrays& more, Vec3 shift) {
+        const std::int32_t offset = static_cast<std::int32_t>(t.points.size());
+        for (const Vec3& p : more.points) t.points.push_back(p + shift);
+        for (const auto& tri : more.triangles) t.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
+    };
+    append(right, {1.03, 0, 0});
+    append(top, {0, 0, 2.0});
+    return t;
+}
+
+TEST(ThinParts, TheBudgetKeepsTheBoxesWorthMostPerHex) {
+    const TriangleArrays model = disc_over_a_gap();
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    const BackgroundGrid g = grid_around(model, 0.2);
+    const ThinPartMarks all = mark_thin_parts(g, surface, 0.2);
+    ASSERT_EQ(all.boxes, 2u) << "the case needs the disc's box and the gap's";
+    auto marked_below = [&](const ThinPartMarks& m, double z, bool below) {
+        std::size_t n = 0;
+        for (int k = 0; k <= g.nz; ++k)
+            for (int j = 0; j <= g.ny; ++j)
+                for (int i = 0; i <= g.nx; ++i)
+                    n += m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))] && ((g.lo.z + k * g.size < z) == below);
+        return n;
+    };
+    ASSERT_GT(marked_below(all, 1.5, true), 0u);   // the gap's
+    ASSERT_GT(marked_below(all, 1.5, false), 0u);  // the disc's
+
+    // No limit, or room for everything: nothing dropped, the same marks.
+    ThinPartMarks unlimited = all;
+    const double total = fit_refinement_budget(unlimited, g, winding, 0.0, 1);
+    EXPECT_GT(total, 0.0);
+    EXPECT_EQ(unlimited.marks, all.marks);
+    ThinPartMarks roomy = all;
+    EXPECT_EQ(fit_refinement_budget(roomy, g, winding, total, 1), total);
+    EXPECT_EQ(roomy.marks, all.marks);
+
+    // Room for all but a little: the gap's box goes, the disc's stays, and no more is spent.
+    ThinPartMarks tight = all;
+    const double spent = fit_refinement_budget(tight, g, winding, 0.999 * total, 1);
+    EXPECT_LE(spent, 0.999 * total);
+    EXPECT_EQ(tight.boxes, 1u);
+    EXPECT_EQ(tight.dropped_boxes, 1u);
+    EXPECT_EQ(marked_below(tight, 1.5, true), 0u);
+    EXPECT_EQ(marked_below(tight, 1.5, false), marked_below(all, 1.5, false));
+    EXPECT_LT(tight.marked_cells, all.marked_cells);
+    EXPECT_LT(tight.boxed_area, all.boxed_area);
+    // What is kept needs no closure: the templates take every cell as it is.
+    std::vector<std::uint8_t> closed = tight.marks;
+    EXPECT_EQ(close_refinement_marks(g.nx, g.ny, g.nz, closed), 0u);
+
+    // Room for nothing: nothing refined.
+    ThinPartMarks none = all;
+    EXPECT_EQ(fit_refinement_budget(none, g, winding, 1.0, 1), 0.0);
+    EXPECT_EQ(none.boxes, 0u);
+    EXPECT_EQ(none.marked_cells, 0u);
+    for (std::uint8_t m : none.marks) EXPECT_EQ(m, 0);
+}
+
 TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
     const TriangleArrays thin = disc(0.12);
     const TriangleSurface surface = surface_of(thin);
@@ -83,7 +148,7 @@ TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
     Vec3 lo{-1, -1, -0.06}, hi{1, 1, 0.06};
     double volume = 0;
     for (const auto& t : thin.triangles) volume += triple_product(thin.points[t[0]], thin.points[t[1]], thin.points[t[2]]) / 6.0;
-    auto a = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, 1.0, 1, [](const std::string&) {});
+    auto a = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{1.0, 0.0}, 1, [](const std::string&) {});
     ASSERT_TRUE(static_cast<bool>(a)) << a.error().message;
     ASSERT_TRUE(a->refined.has_value());
     EXPECT_GT(a->refined->refined_cells, 0u);
@@ -92,7 +157,7 @@ TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
     EXPECT_GT(a->grid.size, size_for_target_hexes(volume, surface.area(), 4000));
     // A given size is kept.
     options.size = 0.1;
-    auto fixed = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, 1.0, 1, [](const std::string&) {});
+    auto fixed = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{1.0, 0.0}, 1, [](const std::string&) {});
     ASSERT_TRUE(static_cast<bool>(fixed));
     EXPECT_EQ(fixed->grid.size, 0.1);
     EXPECT_EQ(fixed->rounds, 1);
@@ -112,6 +177,16 @@ TEST(SurfaceToHex, RefiningAThinDiscGivesAValidMeshOfAboutTheTargetCount) {
     EXPECT_EQ(uniform->report.refined_cells, 0u);
     ASSERT_GT(uniform->report.size, 0.05);  // the case holds
     options.refine_thin = 1.0;
+    // The disc is all thin: refining it costs more than a quarter of the hexes, so with that budget
+    // it is not refined, and the report says why.
+    options.refine_budget = 0.25;
+    auto within_budget = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(within_budget)) << within_budget.error().message;
+    EXPECT_EQ(within_budget->report.refined_cells, 0u);
+    bool noted = false;
+    for (const std::string& n : within_budget->report.notes) noted = noted || n.find("more hexes than the budget") != std::string::npos;
+    EXPECT_TRUE(noted);
+    options.refine_budget = 0.0;  // no limit, the default
     auto refined = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(refined)) << refined.error().message;
     test::expect_valid(refined->mesh, "refined disc");

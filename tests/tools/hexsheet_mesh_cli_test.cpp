@@ -108,7 +108,9 @@ TEST(HexsheetMeshCli, LoosenReachReachesTheLibrary) {
 
 TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
     // A lens 0.12 thick and 4 wide, thinner than the cells of 1,500 hexes: --refine-thin 1
-    // refines the grid (reported in the JSON); 0, the default, does not; negative is refused.
+    // refines the grid (reported in the JSON), unless --refine-budget 0.25 forbids it (all of the
+    // lens is thin: refining it costs more than a quarter of the hexes); 0, the default, does not;
+    // negative values are refused.
     const auto dir = temp_dir();
     write_sphere_off(dir / "lens.off", 2.0, false, 1.0, 0.03);
     auto refined_cells = [&](const std::string& options) {
@@ -121,7 +123,9 @@ TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
     };
     EXPECT_EQ(refined_cells(""), 0);
     EXPECT_GT(refined_cells("--refine-thin 1"), 0);
+    EXPECT_EQ(refined_cells("--refine-thin 1 --refine-budget 0.25"), 0);
     EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin -1").status, 0);
+    EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin 1 --refine-budget -1").status, 0);
 }
 
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {

@@ -50,6 +50,10 @@ struct SurfaceToHexOptions {
     /// parts get cells of a third. 0: a uniform grid. Not applied (a note says so) to a given
     /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
+    /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
+    /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget
+    /// of 1/4 met the contract on fewer models, docs/benchmarks.md).
+    double refine_budget = 0.0;
     /// With KeepSides::inside, only the grid's cells inside the surface or within this many cells
     /// of it are built, refined or not (GridBand; the rest of the box is outside, far from
     /// the surface, and would be cut away): the same mesh for a fraction of the memory and time.

@@ -2,6 +2,7 @@
 // adaptive background of the overlay-grid method (grid_refinement.h).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -16,12 +17,23 @@
 
 namespace hexsheet {
 
+/// A box of grid cells to refine, around a group of cells holding thin parts.
+struct ThinBox {
+    std::array<int, 3> lo{}, hi{};  ///< cell indices, inclusive
+    std::size_t thin_samples = 0;   ///< triangle centres in a thin part or gap in the box
+    double thin_area = 0.0;         ///< their area
+    double area = 0.0;              ///< area of all the triangles whose centres lie in the box
+    std::size_t cells() const;
+};
+
 struct ThinPartMarks {
     std::vector<std::uint8_t> marks;  ///< one per grid node, make_grid's order; nonzero: refine around it
+    std::vector<ThinBox> box_list;    ///< the boxes the marks are the nodes of; no cell touches two
     std::size_t thin_samples = 0;     ///< surface samples (triangle centres) found in a thin part or gap
     std::size_t marked_cells = 0;     ///< grid cells in the boxes around them (their nodes are marked)
     std::size_t boxes = 0;            ///< boxes of cells to refine
     double boxed_area = 0.0;          ///< area of the triangles whose centres lie in the boxes
+    std::size_t dropped_boxes = 0;    ///< boxes left unrefined for the budget (fit_refinement_budget)
 };
 
 /// Finds the grid cells that hold a triangle centre where the solid, or the gap outside it (a
@@ -36,6 +48,26 @@ struct ThinPartMarks {
 /// in parallel; the boxes, quadratic in their number.
 ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness);
 
+/// Sets `thin`'s marks, marked_cells, boxes and boxed_area from its box_list (after boxes were
+/// dropped from it: any subset of the boxes is still a valid set of marks, as no cell touches two).
+void mark_boxes(ThinPartMarks& thin, const BackgroundGrid& grid);
+
+/// What the refinement may spend. Each box of cells to refine is worth the area of thin parts in
+/// it, and costs the hexes it adds: 26 per cell of it inside the surface, 21, 10 or 3 per cell
+/// inside around it that shares a face, an edge or a node with it (the grading templates), and a
+/// pillow layer nine times as fine on its area. The boxes worth most per hex are kept while the added hexes stay
+/// within `budget` times the target count, so the rest of the model keeps cells near the size a
+/// uniform grid would give it (at a budget of 1/4, cells about 1.1 times as large).
+struct ThinRefinement {
+    double thin_cells = 1.0;  ///< refine where the solid or a gap is thinner than this many cells
+    double budget = 0.0;      ///< hexes the refinement may add, as a share of the target; 0 or less: no limit
+};
+
+/// Drops the boxes of `thin` worth least per hex added until the hexes they add are at most
+/// `max_added` (see ThinRefinement), and marks the rest (mark_boxes). `winding` tells the cells
+/// inside. Returns the estimated hexes the kept boxes add.
+double fit_refinement_budget(ThinPartMarks& thin, const BackgroundGrid& grid, const WindingNumber& winding, double max_added, int threads);
+
 struct AdaptiveGrid {
     BackgroundGrid grid;                ///< the uniform grid the refinement started from
     std::optional<RefinedGrid> refined; ///< empty where no part is thin
@@ -45,7 +77,7 @@ struct AdaptiveGrid {
 };
 
 /// A background grid refined by 3 (refine_grid) around the parts of the surface thinner than
-/// `thin_cells` cells (mark_thin_parts). The finished solid's hexes are estimated as the cells
+/// `refinement.thin_cells` cells (mark_thin_parts), within its budget (fit_refinement_budget). The finished solid's hexes are estimated as the cells
 /// with their centre inside (`winding` > 1/2) plus a pillow layer of 1.5 hexes per cell face of
 /// surface area, nine times as many on the area in the refined boxes. With options.size 0 the
 /// cell size is searched (secant steps on log size against log estimate, five grids at most) for
@@ -54,7 +86,7 @@ struct AdaptiveGrid {
 /// refined (see GridBand; the band is in cells of the coarse grid). `say` gets a line per grid
 /// tried. Errors: as make_background_grid.
 Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max, double volume, double area, const TriangleSurface& surface,
-                                        const WindingNumber& winding, const BackgroundGridOptions& options, double thin_cells, int threads,
+                                        const WindingNumber& winding, const BackgroundGridOptions& options, const ThinRefinement& refinement, int threads,
                                         const std::function<void(const std::string&)>& say, const GridBand* band = nullptr);
 
 }  // namespace hexsheet
