@@ -64,8 +64,11 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
             double sum = 0.0;
             for (const auto& e : hex_tables::edge_vertices)
                 sum += length(mesh.position(cv[static_cast<std::size_t>(e[0])]) - mesh.position(cv[static_cast<std::size_t>(e[1])]));
-            const double size = sum / 12.0 / length_scale_;
-            if (!(size > 0.0) || !std::isfinite(size)) continue;  // a collapsed hex keeps the global unit
+            // Not below a tenth of the mean: a hex crushed by an earlier run would be judged in its
+            // crushed size, its terms stiff by the inverse of it, and the line search stalls (a
+            // hex at 5e-8 of the mean stopped every untangling round with a zero step).
+            const double size = std::max(sum / 12.0 / length_scale_, own_size_floor);
+            if (!std::isfinite(size)) continue;  // keeps the global unit
             for (double& w : target_inverse_[i]) w /= size;
         }
     }

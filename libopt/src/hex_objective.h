@@ -36,6 +36,9 @@ struct EvaluationStats {
     std::size_t nonpositive = 0;    ///< terms with det <= 0
 };
 
+/// With own_size, the smallest size a hex is judged in, over the length scale.
+inline constexpr double own_size_floor = 0.1;
+
 class HexObjective {
 public:
     /// `cells`: the hexes whose terms are summed. `movable`: the vertices that are variables, in

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include "hex_objective.h"
@@ -68,6 +69,31 @@ TEST(OwnSize, GradientMatchesCentralDifferences) {
         const double numeric = (objective.evaluate(plus.data(), nullptr, terms) - objective.evaluate(minus.data(), nullptr, terms)) / (2 * h);
         EXPECT_NEAR(g[k], numeric, 1e-5 * (1.0 + std::abs(numeric))) << "variable " << k;
     }
+}
+
+// A hex crushed to a millionth of the others is judged at a tenth of the mean edge, not in its
+// crushed size. With eps far above its determinants its terms go as |A|^2 / s^2 (A its Jacobian,
+// s the size it is judged in), so its gradient is 1/0.1^2 = 100 times the one in the mesh's unit;
+// in its crushed size it would be about 1e12 times, too stiff for any line search.
+TEST(OwnSize, ACrushedHexIsJudgedAtATenthOfTheMean) {
+    HexMesh mesh;
+    for (int i = 0; i < 3; ++i) add_sheared_cube(mesh, {3.0 * i, 0, 0}, 1.0);
+    add_sheared_cube(mesh, {10, 0, 0}, 1e-6);
+    std::vector<Vertex> movable(mesh.vertices().begin(), mesh.vertices().end());
+    const std::vector<Cell> cells(mesh.cells().begin(), mesh.cells().end());
+    const opt_detail::TermSettings terms{opt_detail::TermKind::mean_ratio, 0.05, 0.0};
+    auto crushed_gradient = [&](bool own_size) {
+        opt_detail::HexObjective objective(mesh, cells, movable, {}, 1, own_size);
+        const std::vector<double> x = objective.variables();
+        std::vector<double> g(x.size());
+        objective.evaluate(x.data(), g.data(), terms);
+        double sum = 0.0;
+        for (std::size_t k = x.size() - 24; k < x.size(); ++k) sum += g[k] * g[k];  // its 8 vertices, added last
+        return std::sqrt(sum);
+    };
+    const double plain = crushed_gradient(false), own = crushed_gradient(true);
+    ASSERT_GT(plain, 0.0);
+    EXPECT_NEAR(own / plain, 1.0 / (opt_detail::own_size_floor * opt_detail::own_size_floor), 1.0);
 }
 
 // Untangling a small inverted hex beside large ones, one of them inverted too: each has a free
