@@ -64,9 +64,11 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
             double sum = 0.0;
             for (const auto& e : hex_tables::edge_vertices)
                 sum += length(mesh.position(cv[static_cast<std::size_t>(e[0])]) - mesh.position(cv[static_cast<std::size_t>(e[1])]));
-            // Not below a tenth of the mean: a hex crushed by an earlier run would be judged in its
-            // crushed size, its terms stiff by the inverse of it, and the line search stalls (a
-            // hex at 5e-8 of the mean stopped every untangling round with a zero step).
+            // Not below a hundredth of the mean: a hex crushed by an earlier run would be judged in
+            // its crushed size, its terms stiff by the inverse of it, and the line search stalls (a
+            // hex at 5e-8 of the mean stopped every untangling round with a zero step). A tenth
+            // clips hexes that are small by design (hand, refined at 30k, then kept 97 inverted);
+            // the sizes as placed, taken once for all runs, did worse still (docs/benchmarks.md).
             const double size = std::max(sum / 12.0 / length_scale_, own_size_floor);
             if (!std::isfinite(size)) continue;  // keeps the global unit
             for (double& w : target_inverse_[i]) w /= size;

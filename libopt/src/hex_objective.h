@@ -37,7 +37,7 @@ struct EvaluationStats {
 };
 
 /// With own_size, the smallest size a hex is judged in, over the length scale.
-inline constexpr double own_size_floor = 0.1;
+inline constexpr double own_size_floor = 0.01;
 
 class HexObjective {
 public:

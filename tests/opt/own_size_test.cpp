@@ -71,11 +71,12 @@ TEST(OwnSize, GradientMatchesCentralDifferences) {
     }
 }
 
-// A hex crushed to a millionth of the others is judged at a tenth of the mean edge, not in its
-// crushed size. With eps far above its determinants its terms go as |A|^2 / s^2 (A its Jacobian,
-// s the size it is judged in), so its gradient is 1/0.1^2 = 100 times the one in the mesh's unit;
-// in its crushed size it would be about 1e12 times, too stiff for any line search.
-TEST(OwnSize, ACrushedHexIsJudgedAtATenthOfTheMean) {
+// A hex crushed to a millionth of the others is judged at a hundredth of the mean edge
+// (own_size_floor), not in its crushed size. With eps far above its determinants its terms go as
+// |A|^2 / s^2 (A its Jacobian, s the size it is judged in), so its gradient is 1/0.01^2 = 1e4
+// times the one in the mesh's unit; in its crushed size it would be about 1e12 times, too stiff
+// for any line search.
+TEST(OwnSize, ACrushedHexIsJudgedAtAHundredthOfTheMean) {
     HexMesh mesh;
     for (int i = 0; i < 3; ++i) add_sheared_cube(mesh, {3.0 * i, 0, 0}, 1.0);
     add_sheared_cube(mesh, {10, 0, 0}, 1e-6);
@@ -93,7 +94,7 @@ TEST(OwnSize, ACrushedHexIsJudgedAtATenthOfTheMean) {
     };
     const double plain = crushed_gradient(false), own = crushed_gradient(true);
     ASSERT_GT(plain, 0.0);
-    EXPECT_NEAR(own / plain, 1.0 / (opt_detail::own_size_floor * opt_detail::own_size_floor), 1.0);
+    EXPECT_NEAR(own / plain / (1.0 / (opt_detail::own_size_floor * opt_detail::own_size_floor)), 1.0, 1e-3);
 }
 
 // Untangling a small inverted hex beside large ones, one of them inverted too: each has a free

@@ -80,7 +80,7 @@ struct OptimizeOptions {
     /// start over the mesh's mean, so the untangling's regularisation (an eps on determinants)
     /// weighs a hex 27 times smaller than the mean like any other instead of letting it collapse.
     /// The shape measures are scale-free, so on a mesh of even size this changes little. s is
-    /// taken as at least 1/10: a hex crushed by an earlier run is judged at that size, not at its
+    /// taken as at least 1/100: a hex crushed by an earlier run is judged at that size, not at its
     /// crushed one (whose terms would be too stiff for the line search).
     bool own_size = false;
     /// Also try a start from Laplacian smoothing (of the movable vertices only) and begin from
