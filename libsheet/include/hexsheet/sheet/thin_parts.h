@@ -57,7 +57,8 @@ void mark_boxes(ThinPartMarks& thin, const BackgroundGrid& grid);
 /// inside around it that shares a face, an edge or a node with it (the grading templates), and a
 /// pillow layer nine times as fine on its area. The boxes worth most per hex are kept while the added hexes stay
 /// within `budget` times the target count, so the rest of the model keeps cells near the size a
-/// uniform grid would give it (at a budget of 1/4, cells about 1.1 times as large).
+/// uniform grid would give it (a budget of 1/4 leaves it 3/4 of the hexes: cells (4/3)^(1/3), about
+/// 1.1 times as large, if the estimate holds).
 struct ThinRefinement {
     double thin_cells = 1.0;  ///< refine where the solid or a gap is thinner than this many cells
     double budget = 0.0;      ///< hexes the refinement may add, as a share of the target; 0 or less: no limit
