@@ -116,10 +116,7 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
             if (!in) continue;
             const double area = 0.5 * length(cross(b - a, c - a));
             box.area += area;
-            if (cell_of[t] >= 0) {
-                ++box.thin_samples;
-                box.thin_area += area;
-            }
+            if (cell_of[t] >= 0) box.thin_area += area;
             break;
         }
     }

@@ -20,8 +20,7 @@ namespace hexsheet {
 /// A box of grid cells to refine, around a group of cells holding thin parts.
 struct ThinBox {
     std::array<int, 3> lo{}, hi{};  ///< cell indices, inclusive
-    std::size_t thin_samples = 0;   ///< triangle centres in a thin part or gap in the box
-    double thin_area = 0.0;         ///< their area
+    double thin_area = 0.0;         ///< area of the triangles in the box whose centres lie in a thin part or gap
     double area = 0.0;              ///< area of all the triangles whose centres lie in the box
     std::size_t cells() const;
 };
