@@ -49,6 +49,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}}},
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
+        {"gap_hexes", r.gap_hexes},
         {"staircase", {{"bumps_removed", r.bumps_removed}, {"dents_filled", r.dents_filled}}},
         {"repair", {{"added", r.repair_added}, {"removed", r.repair_removed}}},
         {"hexes", r.hexes},
@@ -95,8 +96,7 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
     for (const std::string& n : r.notes) o << "  note       " << n << "\n";
     o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size);
     if (r.refined_cells > 0) o << " (" << r.refined_cells << " cubes refined in 27 at thin parts, " << r.transition_cells << " graded)";
-    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes
-      << " crossed; " << r.bumps_removed << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, "
+    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes << " crossed; " << r.gap_hexes << " moved out to open gaps; " << r.bumps_removed << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, "
       << r.repair_removed << " out\n";
     o << "  result     " << r.hexes << " hexes";
     if (r.solid_hexes != r.hexes) o << " (" << r.solid_hexes << " of material 1)";
@@ -127,7 +127,7 @@ void register_mesh(CLI::App& app) {
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin,
                refine_budget = defaults.refine_budget,
-               staircase = defaults.staircase_reach;
+               staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
@@ -216,6 +216,15 @@ void register_mesh(CLI::App& app) {
                         "the hex's centre (0: none)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--open-gaps", options->open_gaps,
+                        "Move outside the hexes that the middle of a gap or tunnel at most this many cells wide passes through, so the "
+                        "mesh does not close over it (0: none; not with the paper's --group modes)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--gap-walls", options->gap_walls, "Open a gap (--open-gaps) only where the solid on both sides of it is at least this many cells thick: opening "
+                        "it between thinner parts would take their hexes away")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_flag("--own-size", options->own_size,
                       "Judge each hex in its own size (its mean edge length) while untangling and optimising, so hexes much smaller "
                       "than the mean are not collapsed by the untangling's regularisation (always on where --refine-thin refines the "
@@ -267,6 +276,8 @@ void register_mesh(CLI::App& app) {
         so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;
         so.staircase_reach = options->staircase;
+        so.open_gaps = options->open_gaps;
+        so.gap_walls = options->gap_walls;
         so.slide = !options->hold_surface;
         so.threads = options->threads;
         if (!global_options().quiet) so.progress = [](std::string_view line) { progress(std::string(line)); };

@@ -25,6 +25,7 @@
 #include "hexsheet/sheet/manifold_repair.h"
 #include "hexsheet/sheet/staircase_smoothing.h"
 #include "hexsheet/sheet/pillow.h"
+#include "hexsheet/sheet/thin_gaps.h"
 #include "hexsheet/sheet/thin_parts.h"
 #include "stage_clock.h"
 #include "volume_correction.h"
@@ -134,16 +135,21 @@ void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std
 // Removes from `inside` every face-connected component of fewer than max(min_hexes, share x the
 // largest component's) hexes: islands of a few hexes (where a thin part of the model holds a cell
 // centre or two) cannot be given a valid sheet; every node of theirs would land on the surface.
+// With `keep_open`, a component with a hex on the background's boundary stays: for the outside
+// hexes it is open to the space beyond (a tunnel through a model that fills its grid), not a cavity.
 // Returns the number of hexes removed and of islands.
-std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vector<std::uint8_t>& inside, std::size_t min_hexes, double share) {
+std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vector<std::uint8_t>& inside, std::size_t min_hexes, double share,
+                                                   bool keep_open = false) {
     std::vector<std::int32_t> component(mesh.cell_slots(), -1);
     std::vector<std::size_t> sizes;
+    std::vector<std::uint8_t> open;
     std::vector<Cell> stack;
     for (Cell seed : mesh.cells()) {
         const std::size_t s = static_cast<std::size_t>(seed.idx());
         if (!inside[s] || component[s] >= 0) continue;
         const std::int32_t id = static_cast<std::int32_t>(sizes.size());
         sizes.push_back(0);
+        open.push_back(0);
         component[s] = id;
         stack.push_back(seed);
         while (!stack.empty()) {
@@ -151,7 +157,10 @@ std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vec
             stack.pop_back();
             ++sizes.back();
             for (Cell n : mesh.cell_neighbors(c)) {
-                if (!n.is_valid()) continue;
+                if (!n.is_valid()) {
+                    open.back() = keep_open;
+                    continue;
+                }
                 const std::size_t ns = static_cast<std::size_t>(n.idx());
                 if (inside[ns] && component[ns] < 0) {
                     component[ns] = id;
@@ -165,9 +174,10 @@ std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vec
     // The largest component always stays (a small model at a coarse size is one small component).
     const std::size_t keep_from = std::min(largest, std::max(min_hexes, static_cast<std::size_t>(share * static_cast<double>(largest))));
     std::size_t removed = 0, islands = 0;
-    for (std::size_t id = 0; id < sizes.size(); ++id) islands += sizes[id] < keep_from;
+    auto drop = [&](std::size_t id) { return sizes[id] < keep_from && !open[id]; };
+    for (std::size_t id = 0; id < sizes.size(); ++id) islands += drop(id);
     for (std::size_t s = 0; s < component.size(); ++s)
-        if (component[s] >= 0 && sizes[static_cast<std::size_t>(component[s])] < keep_from) {
+        if (component[s] >= 0 && drop(static_cast<std::size_t>(component[s]))) {
             inside[s] = 0;
             ++removed;
         }
@@ -434,10 +444,32 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- repair ---
     detail::StageClock clock_repair("repair");
     std::vector<std::uint8_t> inside = classes.inside;
+    std::vector<std::uint8_t> in_gap;
+    if (options.open_gaps > 0.0 && !classes.paper_mode) {
+        GapCells gaps = find_gap_cells(mesh, inside, *surface, winding.value(), options.open_gaps, options.gap_walls, options.threads);
+        // Handles the surface has (unknown: none beyond what the classification gave).
+        const long handles = report.diagnosis.genus ? static_cast<long>(*report.diagnosis.genus) : 0;
+        const GapOpening opened = open_gaps(mesh, inside, gaps, handles);
+        for (Cell c : mesh.cells()) {
+            const std::size_t i = static_cast<std::size_t>(c.idx());
+            if (!gaps.in_gap[i]) continue;
+            if (inside[i]) {
+                gaps.in_gap[i] = 0;  // a group left closed
+                continue;
+            }
+            classes.value[i] = 0.0;  // the repair moves other hexes before these
+        }
+        report.gap_hexes = opened.hexes;
+        in_gap = std::move(gaps.in_gap);
+        say("gaps: " + count_text(opened.hexes) + " hexes moved outside to open " + count_text(opened.opened_groups) + " of " +
+            count_text(opened.groups) + " gaps and tunnels thinner than " + std::to_string(options.open_gaps) +
+            " cells (the rest would split a part or add a handle)");
+    }
     if (options.staircase_reach > 0.0) {
         // In cells of the hex's own size where the grid is refined (a third of the grid's: the
         // one-cell bumps of a refined thin part are that part).
         const StaircaseSmoothingReport smoothing = smooth_staircase(mesh, inside, [&](Cell c) {
+            if (!in_gap.empty() && in_gap[static_cast<std::size_t>(c.idx())]) return false;
             const Vec3 centre = mesh.cell_centre(c);
             const double reach = options.staircase_reach * (transition_of.empty() ? report.size : std::cbrt(std::abs(hex_volume(mesh.cell_points(c)))));
             return length(surface->closest(centre).point - centre) < reach;
@@ -462,7 +494,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         // The same for pockets of outside hexes (a tunnel closed at both ends leaves one).
         std::vector<std::uint8_t> outside(inside.size(), 0);
         for (Cell c : mesh.cells()) outside[static_cast<std::size_t>(c.idx())] = !inside[static_cast<std::size_t>(c.idx())];
-        const auto [pocket_hexes, pockets] = remove_islands(mesh, outside, 27, 0.002);
+        const auto [pocket_hexes, pockets] = remove_islands(mesh, outside, 27, 0.002, true);
         for (Cell c : mesh.cells()) inside[static_cast<std::size_t>(c.idx())] = !outside[static_cast<std::size_t>(c.idx())];
         if (pockets > 0)
             report.notes.push_back(count_text(pockets) + " pocket(s) of " + count_text(pocket_hexes) +

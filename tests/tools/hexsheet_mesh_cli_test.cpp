@@ -128,6 +128,47 @@ TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
     EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin 1 --refine-budget -1").status, 0);
 }
 
+// A torus around the z axis (tube radius r around the circle of radius R), outward.
+void write_torus_off(const std::filesystem::path& path, double big_r, double small_r) {
+    const int nu = 96, nv = 48;
+    std::ofstream off(path);
+    off << "OFF\n" << nu * nv << " " << 2 * nu * nv << " 0\n";
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
+            off << (big_r + small_r * std::cos(v)) * std::cos(u) << " " << (big_r + small_r * std::cos(v)) * std::sin(u) << " "
+                << small_r * std::sin(v) << "\n";
+        }
+    auto id = [&](int i, int j) { return (i % nu) * nv + (j % nv); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            off << "3 " << id(i, j) << " " << id(i + 1, j) << " " << id(i + 1, j + 1) << "\n";
+            off << "3 " << id(i, j) << " " << id(i + 1, j + 1) << " " << id(i, j + 1) << "\n";
+        }
+}
+
+TEST(HexsheetMeshCli, OpenGapsKeepsATunnelNarrowerThanACell) {
+    // The torus' hole is 0.2 across, the cells 0.4: the hexes around it have their centres in the
+    // tube, so without --open-gaps the mesh closes over it.
+    const auto dir = temp_dir();
+    write_torus_off(dir / "torus.off", 1.0, 0.9);
+    auto genus = [&](const std::string& options) {
+        CommandResult r = run("mesh " + (dir / "torus.off").string() + " -o " + (dir / "torus.vtu").string() + " --size 0.4 --threads 1 --json " + options);
+        EXPECT_EQ(r.status, 0) << r.out;
+        auto j = nlohmann::json::parse(r.out, nullptr, false);
+        EXPECT_FALSE(j.is_discarded()) << r.out;
+        EXPECT_EQ(j.value("inverted", -1), 0);
+        EXPECT_EQ(j["surface"].value("genus", -1), 1);
+        return std::pair{j.value("boundary_genus", -1), j.value("gap_hexes", -1)};
+    };
+    EXPECT_EQ(genus("--open-gaps 0"), std::pair(0, 0));
+    const auto [open_genus, gap_hexes] = genus("");  // the default
+    EXPECT_EQ(open_genus, 1);
+    EXPECT_GT(gap_hexes, 0);
+    EXPECT_NE(run("mesh " + (dir / "torus.off").string() + " -o " + (dir / "x.vtu").string() + " --open-gaps -1").status, 0);
+    EXPECT_NE(run("mesh " + (dir / "torus.off").string() + " -o " + (dir / "x.vtu").string() + " --gap-walls -1").status, 0);
+}
+
 TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {
     const auto dir = temp_dir();
     write_sphere_off(dir / "sphere.off", 1.0);

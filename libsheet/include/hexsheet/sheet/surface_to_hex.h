@@ -71,6 +71,15 @@ struct SurfaceToHexOptions {
     /// (smooth_staircase): the pillow hexes at such bumps set the minimum quality of many
     /// models. 0: none.
     double staircase_reach = 0.5;
+    /// Hexes the middle of a gap or tunnel at most this many cells wide passes through are moved
+    /// outside after the classification (find_gap_cells), so the mesh does not close over it; a
+    /// group of them that would split a part off or give the mesh more handles than the surface
+    /// has stays inside (open_gaps). Only with GroupRule::winding or fraction (the paper's modes
+    /// are kept as the paper has them). 0: none.
+    double open_gaps = 1.0;
+    /// A gap is opened only where the solid on both sides of it is at least this many cells thick:
+    /// between thinner parts (fingers, antler tines) opening it takes their hexes away.
+    double gap_walls = 1.0;
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
     bool pin_uncovered = false;
@@ -153,6 +162,7 @@ struct SurfaceToHexReport {
     std::size_t transition_cells = 0;  ///< grid cells graded around them
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
+    std::size_t gap_hexes = 0;       ///< hexes moved outside to open thin gaps and tunnels (open_gaps)
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
