@@ -656,7 +656,11 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                             constraints->set_role(v, VertexRole::surface);
                             h = 2;
                         } else if (h != 2 && constraints->role(v) == VertexRole::surface) {
+                            // Free to untangle (the untangler ignores ties), but tied to the
+                            // surface in the shape phase after it, as a loosened node is: untied,
+                            // a tip the release reaches retracts (bull at 30k: 4.9 cells short).
                             constraints->set_role(v, VertexRole::free);
+                            constraints->keep_covering(v);
                             ++report.released_nodes;
                         }
                     }

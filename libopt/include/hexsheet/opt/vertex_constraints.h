@@ -113,10 +113,10 @@ public:
     double coverage_weight() const { return coverage_weight_; }
     double coverage_tolerance() const { return coverage_tolerance_; }
     double coverage_reach() const { return coverage_reach_; }
-    /// Keeps the coverage ties on a free vertex: a surface vertex let off the surface for quality
-    /// or to reach a tip stays tied to the samples its quads cover, and is tied itself to its
-    /// closest surface point by the same plane term (free vertices are otherwise never tied: they
-    /// were freed to untangle). set_role clears it. The trust-region solver ignores ties, so there
+    /// Keeps the coverage ties on a free vertex: a surface vertex let off the surface to untangle,
+    /// for quality or to reach a tip stays tied to the samples its quads cover, and is tied itself
+    /// to its closest surface point by the same plane term (other free vertices are never tied).
+    /// set_role clears it. The trust-region solver ignores ties, so there
     /// such a vertex is simply free. Throws std::invalid_argument for a vertex that was not live.
     void keep_covering(Vertex v);
     bool keeps_covering(Vertex v) const {

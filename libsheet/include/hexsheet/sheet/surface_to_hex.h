@@ -119,7 +119,8 @@ struct SurfaceToHexOptions {
         return o;
     }();
     /// Rounds of the untangling schedule with every boundary node on the surface; hexes still
-    /// inverted after them get the surface nodes around them released (up to four growing rings).
+    /// inverted after them get the surface nodes around them released (up to four growing rings):
+    /// free while untangling, tied to the surface in the shape phase (keep_covering).
     /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
     /// After optimising, hexes whose scaled Jacobian is still below this floor have their surface
