@@ -9,6 +9,7 @@
 #include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/sheet/surface_to_hex.h"
 #include "sheet/sheet_test_support.h"
+#include "sheet/surface_grid_support.h"
 #include "surface_cases.h"
 
 namespace hexsheet {
@@ -23,24 +24,8 @@ TriangleArrays disc(double thickness) {
     return t;
 }
 
-TriangleSurface surface_of(const TriangleArrays& t) {
-    auto s = TriangleSurface::from_triangles(t.points, t.triangles);
-    EXPECT_TRUE(static_cast<bool>(s));
-    return std::move(*s);
-}
-
-BackgroundGrid grid_around(const TriangleArrays& t, double size) {
-    Vec3 lo = t.points[0], hi = t.points[0];
-    for (const Vec3& p : t.points) {
-        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-    }
-    BackgroundGridOptions options;
-    options.size = size;
-    auto g = make_background_grid(lo, hi, 1.0, 1.0, options);
-    EXPECT_TRUE(static_cast<bool>(g));
-    return std::move(*g);
-}
+using test::grid_around;
+using test::surface_of;
 
 TEST(ThinParts, ADiscThinnerThanTheCellsIsFoundAndABallIsNot) {
     const TriangleArrays thin = disc(0.1), ball = cases::icosphere(4, 1.0);
