@@ -96,8 +96,8 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
     for (const std::string& n : r.notes) o << "  note       " << n << "\n";
     o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size);
     if (r.refined_cells > 0) o << " (" << r.refined_cells << " cubes refined in 27 at thin parts, " << r.transition_cells << " graded)";
-    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes << " crossed; " << r.gap_hexes << " moved out to open gaps; " << r.bumps_removed << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, "
-      << r.repair_removed << " out\n";
+    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes << " crossed; " << r.gap_hexes << " moved out to open gaps; " << r.bumps_removed
+      << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, " << r.repair_removed << " out\n";
     o << "  result     " << r.hexes << " hexes";
     if (r.solid_hexes != r.hexes) o << " (" << r.solid_hexes << " of material 1)";
     o << "; boundary: " << r.boundary_components << " component(s), genus " << r.boundary_genus << "\n";

@@ -462,8 +462,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         report.gap_hexes = opened.hexes;
         in_gap = std::move(gaps.in_gap);
         say("gaps: " + count_text(opened.hexes) + " hexes moved outside to open " + count_text(opened.opened_groups) + " of " +
-            count_text(opened.groups) + " gaps and tunnels thinner than " + std::to_string(options.open_gaps) +
-            " cells (the rest would split a part or add a handle)");
+            count_text(opened.groups) + " gaps and tunnels thinner than " + std::to_string(options.open_gaps) + " cells" +
+            (opened.opened_groups < opened.groups ? " (the rest would split a part off or add a handle)" : ""));
     }
     if (options.staircase_reach > 0.0) {
         // In cells of the hex's own size where the grid is refined (a third of the grid's: the
