@@ -155,13 +155,14 @@ records=$workdir/records.jsonl
 : > "$records"
 
 # Other engineers rebuild build/ while this runs: a snapshot of the binary and of the project's
-# shared libraries (RUNPATH, so LD_LIBRARY_PATH wins) keeps one version for the whole run.
+# shared libraries (libhexsheet_*, wherever the binary finds them: build/ or an install's lib/;
+# RUNPATH, so LD_LIBRARY_PATH wins) keeps one version for the whole run.
 if [ -x "$hexsheet" ]; then
     snap=$workdir/hexsheet-bin
     mkdir -p "$snap"
     ( [ -z "$lock" ] || flock 9
       cp "$hexsheet" "$snap/hexsheet.bin" &&
-      ldd "$hexsheet" | awk -v r="$root/" 'index($3, r) == 1 {print $1, $3}' |
+      ldd "$hexsheet" | awk '$1 ~ /^libhexsheet_/ && $3 ~ /^\// {print $1, $3}' |
           while read -r soname path; do cp "$path" "$snap/$soname"; done ) 9>>"${lock:-/dev/null}"
     # shellcheck disable=SC2016  # $LD_LIBRARY_PATH and $@ are for the wrapper to expand
     printf '#!/bin/sh\nLD_LIBRARY_PATH="%s${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" exec "%s/hexsheet.bin" "$@"\n' "$snap" "$snap" > "$snap/hexsheet"
