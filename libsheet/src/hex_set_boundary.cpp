@@ -99,23 +99,4 @@ std::string HexSetBoundary::describe_problems(const HexMesh& mesh, std::size_t m
     return s.str();
 }
 
-BoundaryTopology boundary_topology(const HexMesh& mesh, std::span<const Cell> set) {
-    const HexSetBoundary boundary = hex_set_boundary(mesh, set);
-    std::unordered_map<std::int32_t, std::int32_t> parent;
-    auto find = [&](std::int32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    for (HalfFace h : boundary.quads) {
-        const auto q = mesh.halfface_vertices(h);
-        for (Vertex v : q) parent.try_emplace(v.idx(), v.idx());
-        for (int i = 1; i < 4; ++i) parent[find(q[i].idx())] = find(q[0].idx());
-    }
-    BoundaryTopology out;
-    for (auto& [v, p] : parent) out.components += find(v) == v;
-    const long chi = static_cast<long>(parent.size()) - static_cast<long>(boundary.quads.size());  // V - 2F + F
-    out.genus = static_cast<int>((2 * static_cast<long>(out.components) - chi) / 2);
-    return out;
-}
-
 }  // namespace hexsheet

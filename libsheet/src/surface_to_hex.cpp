@@ -300,6 +300,26 @@ ShortOfTheSurface short_of_the_surface(const HexMesh& mesh, std::span<const Cell
     return out;
 }
 
+// Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
+// E = 2F, and chi = 2 - 2 genus per component).
+std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<const Cell> solid) {
+    const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
+    std::unordered_map<std::int32_t, std::int32_t> parent;
+    std::function<std::int32_t(std::int32_t)> find = [&](std::int32_t x) {
+        while (parent[x] != x) x = parent[x] = parent[parent[x]];
+        return x;
+    };
+    for (HalfFace h : boundary.quads) {
+        const auto q = mesh.halfface_vertices(h);
+        for (Vertex v : q) parent.try_emplace(v.idx(), v.idx());
+        for (int i = 1; i < 4; ++i) parent[find(q[i].idx())] = find(q[0].idx());
+    }
+    std::size_t components = 0;
+    for (auto& [v, p] : parent) components += find(v) == v;
+    const long chi = static_cast<long>(parent.size()) - static_cast<long>(boundary.quads.size());  // V - 2F + F
+    return {components, static_cast<int>((2 * static_cast<long>(components) - chi) / 2)};
+}
+
 }  // namespace
 
 Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const SurfaceToHexOptions& options) {
@@ -425,19 +445,25 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     detail::StageClock clock_repair("repair");
     std::vector<std::uint8_t> inside = classes.inside;
     std::vector<std::uint8_t> in_gap;
-    GapOpening opened;
-    // Handles the surface has (unknown: none beyond what the classification gave).
-    const long surface_handles = report.diagnosis.genus ? static_cast<long>(*report.diagnosis.genus) : 0;
     if (options.open_gaps > 0.0 && !classes.paper_mode) {
         GapCells gaps = find_gap_cells(mesh, inside, *surface, winding.value(), options.open_gaps, options.gap_walls, options.threads);
-        opened = open_gaps(mesh, inside, gaps, surface_handles);
-        in_gap.assign(mesh.cell_slots(), 0);
-        for (const std::vector<Cell>& group : opened.opened)
-            for (Cell c : group) in_gap[static_cast<std::size_t>(c.idx())] = 1;
+        // Handles the surface has (unknown: none beyond what the classification gave).
+        const long handles = report.diagnosis.genus ? static_cast<long>(*report.diagnosis.genus) : 0;
+        const GapOpening opened = open_gaps(mesh, inside, gaps, handles);
+        for (Cell c : mesh.cells()) {
+            const std::size_t i = static_cast<std::size_t>(c.idx());
+            if (!gaps.in_gap[i]) continue;
+            if (inside[i]) {
+                gaps.in_gap[i] = 0;  // a group left closed
+                continue;
+            }
+            classes.value[i] = 0.0;  // the repair moves other hexes before these
+        }
         report.gap_hexes = opened.hexes;
-        say("gaps: " + count_text(opened.hexes) + " hexes moved outside to open " + count_text(opened.opened.size()) + " of " +
+        in_gap = std::move(gaps.in_gap);
+        say("gaps: " + count_text(opened.hexes) + " hexes moved outside to open " + count_text(opened.opened_groups) + " of " +
             count_text(opened.groups) + " gaps and tunnels thinner than " + std::to_string(options.open_gaps) + " cells" +
-            (opened.opened.size() < opened.groups ? " (the rest would split a part off or add a handle)" : ""));
+            (opened.opened_groups < opened.groups ? " (the rest would split a part off or add a handle)" : ""));
     }
     if (options.staircase_reach > 0.0) {
         // In cells of the hex's own size where the grid is refined (a third of the grid's: the
@@ -452,63 +478,28 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         report.dents_filled = smoothing.added;
         say("staircase: " + count_text(smoothing.removed) + " one-cell bumps removed, " + count_text(smoothing.added) + " dents filled");
     }
-    // The manifold repair, then islands too small to keep dropped and pockets of outside hexes
-    // (a tunnel closed at both ends leaves one) filled: a function of the set, so that a gap
-    // opened can be closed again and the set repaired anew.
-    struct Repaired {
-        ManifoldRepairReport repair;
-        std::pair<std::size_t, std::size_t> islands, pockets;  // hexes, components
-    };
-    auto repair_set = [&](std::vector<std::uint8_t>& set) {
-        Repaired r;
-        r.repair = repair_manifold(mesh, set, [&](Cell c) {
-            // The repair moves other hexes before those of a gap opened.
-            return !in_gap.empty() && in_gap[static_cast<std::size_t>(c.idx())] ? -0.5 : classes.score(c);
-        });
-        if (!r.repair.manifold()) return r;
-        r.islands = remove_islands(mesh, set, 27, 0.002);
-        std::vector<std::uint8_t> outside(set.size(), 0);
-        for (Cell c : mesh.cells()) outside[static_cast<std::size_t>(c.idx())] = !set[static_cast<std::size_t>(c.idx())];
-        r.pockets = remove_islands(mesh, outside, 27, 0.002, true);
-        for (Cell c : mesh.cells()) set[static_cast<std::size_t>(c.idx())] = !outside[static_cast<std::size_t>(c.idx())];
-        return r;
-    };
-    std::vector<Repaired> repairs;
-    auto repair_in_place = [&](std::vector<std::uint8_t>& set) {
-        repairs.push_back(repair_set(set));
-        return repairs.back().repair.manifold();
-    };
-    std::size_t kept = 0;
-    if (opened.opened.empty()) {
-        repair_in_place(inside);
-    } else {
-        // open_gaps judged the handles before the repair; judged again after it: the surface's own
-        // tunnels stay open, a channel the repair widened into a handle is closed.
-        const GapRepair judged = repair_within_genus(mesh, inside, in_gap, opened, static_cast<int>(surface_handles),
-                                                     static_cast<int>(surface_handles), repair_in_place);
-        kept = judged.kept_repair;
-        if (judged.closed_groups > 0) {
-            report.gap_hexes -= judged.closed_hexes;
-            say("gaps: " + count_text(judged.closed_groups) + " of them closed again (" + count_text(judged.closed_hexes) +
-                " hexes): the repaired solid's genus " + std::to_string(judged.genus_before) + " -> " + std::to_string(judged.genus) +
-                ", in " + count_text(judged.repairs) + " repairs");
-        }
-    }
-    const Repaired repaired = repairs[kept];
+    ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
     classes = CellClassification{};
     winding.reset();
-    const ManifoldRepairReport& repair = repaired.repair;
     report.repair_added = repair.added;
     report.repair_removed = repair.removed;
     if (!repair.manifold())
         return make_error(ErrorCode::invalid, "the interface could not be made manifold: " + count_text(repair.remaining_edges) +
                                                   " non-manifold edges and " + count_text(repair.remaining_vertices) + " nodes remain");
-    if (repaired.islands.second > 0)
-        report.notes.push_back(count_text(repaired.islands.second) + " island(s) of " + count_text(repaired.islands.first) +
+    const auto [island_hexes, islands] = remove_islands(mesh, inside, 27, 0.002);
+    if (islands > 0)
+        report.notes.push_back(count_text(islands) + " island(s) of " + count_text(island_hexes) +
                                " hexes dropped: parts of the model too thin for cells of size " + std::to_string(report.size));
-    if (repaired.pockets.second > 0)
-        report.notes.push_back(count_text(repaired.pockets.second) + " pocket(s) of " + count_text(repaired.pockets.first) +
-                               " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
+    {
+        // The same for pockets of outside hexes (a tunnel closed at both ends leaves one).
+        std::vector<std::uint8_t> outside(inside.size(), 0);
+        for (Cell c : mesh.cells()) outside[static_cast<std::size_t>(c.idx())] = !inside[static_cast<std::size_t>(c.idx())];
+        const auto [pocket_hexes, pockets] = remove_islands(mesh, outside, 27, 0.002, true);
+        for (Cell c : mesh.cells()) inside[static_cast<std::size_t>(c.idx())] = !outside[static_cast<std::size_t>(c.idx())];
+        if (pockets > 0)
+            report.notes.push_back(count_text(pockets) + " pocket(s) of " + count_text(pocket_hexes) +
+                                   " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
+    }
     std::vector<Cell> solid = cells_where(mesh, inside, true);
     if (solid.empty()) return make_error(ErrorCode::invalid, "the manifold repair left no hex inside the surface");
     report.stages.push_back(clock_repair.finish(count_text(repair.added) + " hexes moved in, " + count_text(repair.removed) + " out"));
@@ -847,9 +838,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     SurfaceFidelityOptions fidelity_options;
     fidelity_options.threads = options.threads;
     report.fidelity = measure_surface_fidelity(mesh, solid_now, *surface, fidelity_options);
-    const BoundaryTopology topology = boundary_topology(mesh, solid_now);
-    report.boundary_components = topology.components;
-    report.boundary_genus = topology.genus;
+    std::tie(report.boundary_components, report.boundary_genus) = boundary_topology(mesh, solid_now);
     if (report.diagnosis.genus && report.boundary_genus != *report.diagnosis.genus)
         report.notes.push_back("the mesh's boundary has genus " + std::to_string(report.boundary_genus) + ", the surface " +
                                std::to_string(*report.diagnosis.genus) + ": features thinner than the cells (size " + std::to_string(report.size) +

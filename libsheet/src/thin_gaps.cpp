@@ -8,9 +8,6 @@
 #include <memory>
 #include <array>
 #include <map>
-#include <stdexcept>
-
-#include "hexsheet/sheet/hex_set_boundary.h"
 
 namespace hexsheet {
 
@@ -176,73 +173,17 @@ GapOpening open_gaps(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, con
     out.groups = groups.size();
     std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
     SetTopology now = set_topology(mesh, in_set);
-    for (std::vector<Cell>& group : groups) {
+    for (const std::vector<Cell>& group : groups) {
         for (Cell c : group) in_set[static_cast<std::size_t>(c.idx())] = 0;
         const SetTopology next = set_topology(mesh, in_set);
         if (next.parts <= now.parts && next.handles() <= std::max(now.handles(), max_handles)) {
             now = next;
+            ++out.opened_groups;
             out.hexes += group.size();
-            out.opened.push_back(std::move(group));
         } else {
             for (Cell c : group) in_set[static_cast<std::size_t>(c.idx())] = 1;
         }
     }
-    return out;
-}
-
-GapRepair repair_within_genus(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, std::vector<std::uint8_t>& in_gap, const GapOpening& opened,
-                              int min_genus, int max_genus, const std::function<bool(std::vector<std::uint8_t>&)>& repair) {
-    if (in_set.size() != mesh.cell_slots() || in_gap.size() != mesh.cell_slots())
-        throw std::invalid_argument("repair_within_genus: in_set and in_gap need one flag per cell slot");
-    GapRepair out;
-    auto genus_of = [&](const std::vector<std::uint8_t>& set) {
-        std::vector<Cell> cells;
-        for (Cell c : mesh.cells())
-            if (set[static_cast<std::size_t>(c.idx())]) cells.push_back(c);
-        return boundary_topology(mesh, cells).genus;
-    };
-    auto set_group = [&](std::vector<std::uint8_t>& set, std::size_t k, bool closed) {
-        for (Cell c : opened.opened[k]) {
-            set[static_cast<std::size_t>(c.idx())] = closed ? 1 : 0;
-            in_gap[static_cast<std::size_t>(c.idx())] = closed ? 0 : 1;
-        }
-    };
-    std::vector<std::uint8_t> unrepaired = in_set;
-    out.repaired = repair(in_set);
-    ++out.repairs;
-    if (!out.repaired) return out;
-    out.genus_before = out.genus = genus_of(in_set);
-    if (out.genus <= max_genus || opened.opened.empty()) return out;
-    // The handles the repair leaves without any gap opened: those are not the gaps' doing.
-    {
-        std::vector<std::uint8_t> closed_set = unrepaired;
-        for (std::size_t k = 0; k < opened.opened.size(); ++k) set_group(closed_set, k, true);
-        const bool ok = repair(closed_set);
-        ++out.repairs;
-        for (std::size_t k = 0; k < opened.opened.size(); ++k) set_group(closed_set, k, false);  // the flags back
-        if (!ok) return out;
-        max_genus = std::max(max_genus, genus_of(closed_set));
-    }
-    std::vector<std::uint8_t> closed(opened.opened.size(), 0);
-    for (int pass = 0; pass < 2 && out.genus > max_genus; ++pass)
-        for (std::size_t k = opened.opened.size(); k-- > 0 && out.genus > max_genus;) {
-            if (closed[k]) continue;
-            set_group(unrepaired, k, true);
-            std::vector<std::uint8_t> trial = unrepaired;
-            const bool ok = repair(trial);
-            ++out.repairs;
-            const int genus = ok ? genus_of(trial) : 0;
-            if (ok && (pass == 1 || (genus < out.genus && genus >= min_genus))) {
-                closed[k] = 1;
-                ++out.closed_groups;
-                out.closed_hexes += opened.opened[k].size();
-                out.genus = genus;
-                out.kept_repair = out.repairs - 1;
-                in_set = std::move(trial);
-            } else {
-                set_group(unrepaired, k, false);
-            }
-        }
     return out;
 }
 

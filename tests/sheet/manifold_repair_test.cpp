@@ -1,5 +1,4 @@
-// Tests of non-manifold repair (libsheet/src/manifold_repair.cpp) and of the boundary's
-// topology (hex_set_boundary.cpp).
+// Tests of non-manifold repair (libsheet/src/manifold_repair.cpp).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -67,36 +66,6 @@ TEST(ManifoldRepair, RandomSetsOfAGridBecomeManifold) {
         }
     }
     EXPECT_GE(repaired, 3);  // the noise must make real problems to repair
-}
-
-TEST(BoundaryTopology, ComponentsAndGenusOfSetsOfAGrid) {
-    // A 4 x 4 x 2 grid (cell i + 4 j + 16 k).
-    const HexMesh mesh = make_grid(4, 4, 2);
-    std::vector<std::uint8_t> mask(32, 1);
-    EXPECT_EQ(boundary_topology(mesh, members(mesh, mask)).components, 1u);
-    EXPECT_EQ(boundary_topology(mesh, members(mesh, mask)).genus, 0);
-    // A hole through both layers at (1, 1): a handle.
-    mask[5] = mask[21] = 0;
-    EXPECT_EQ(boundary_topology(mesh, members(mesh, mask)).genus, 1);
-    // A second beside it, at (2, 1), joins it: one larger hole. Two holes apart (at (1, 1) and
-    // (3, 3) of a 5 x 5 x 1 grid) are two handles.
-    mask[6] = mask[22] = 0;
-    EXPECT_EQ(boundary_topology(mesh, members(mesh, mask)).genus, 1);
-    const HexMesh wide = make_grid(5, 5, 1);
-    std::vector<std::uint8_t> two(25, 1);
-    two[6] = two[18] = 0;  // (1, 1) and (3, 3)
-    EXPECT_EQ(boundary_topology(wide, members(wide, two)).genus, 2);
-    // A hole in the top layer only is a dent; a hex alone in a corner beside the block's rest is
-    // a part of its own.
-    std::vector<std::uint8_t> dent(32, 1);
-    dent[21] = 0;
-    EXPECT_EQ(boundary_topology(mesh, members(mesh, dent)).genus, 0);
-    std::vector<std::uint8_t> parts(32, 0);
-    parts[0] = 1;
-    parts[15] = 1;
-    const BoundaryTopology apart = boundary_topology(mesh, members(mesh, parts));
-    EXPECT_EQ(apart.components, 2u);
-    EXPECT_EQ(apart.genus, 0);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <functional>
 
 #include "hexsheet/hex/grid.h"
 #include "hexsheet/hex/quality_hex.h"
@@ -121,10 +120,10 @@ TEST(ThinGaps, AGapIsOpenedOnlyIfItSplitsNoPartAndAddsNoHandleBeyondTheSurfaces)
         Block b({4});
         const GapOpening none = open_gaps(b.mesh, b.in_set, b.gaps, 0);
         EXPECT_EQ(none.groups, 1u);
-        EXPECT_EQ(none.opened.size(), 0u);
+        EXPECT_EQ(none.opened_groups, 0u);
         EXPECT_EQ(b.in_set[4], 1);
         const GapOpening one = open_gaps(b.mesh, b.in_set, b.gaps, 1);
-        EXPECT_EQ(one.opened.size(), 1u);
+        EXPECT_EQ(one.opened_groups, 1u);
         EXPECT_EQ(one.hexes, 1u);
         EXPECT_EQ(b.in_set[4], 0);
     }
@@ -133,7 +132,7 @@ TEST(ThinGaps, AGapIsOpenedOnlyIfItSplitsNoPartAndAddsNoHandleBeyondTheSurfaces)
         Block b({3, 4, 5});
         const GapOpening split = open_gaps(b.mesh, b.in_set, b.gaps, 5);
         EXPECT_EQ(split.groups, 1u);
-        EXPECT_EQ(split.opened.size(), 0u);
+        EXPECT_EQ(split.opened_groups, 0u);
         for (std::uint8_t f : b.in_set) EXPECT_EQ(f, 1);
     }
     {
@@ -141,7 +140,7 @@ TEST(ThinGaps, AGapIsOpenedOnlyIfItSplitsNoPartAndAddsNoHandleBeyondTheSurfaces)
         Block b({0, 5});
         const GapOpening dents = open_gaps(b.mesh, b.in_set, b.gaps, 0);
         EXPECT_EQ(dents.groups, 2u);
-        EXPECT_EQ(dents.opened.size(), 2u);
+        EXPECT_EQ(dents.opened_groups, 2u);
         EXPECT_EQ(b.in_set[0], 0);
         EXPECT_EQ(b.in_set[5], 0);
     }
@@ -151,109 +150,9 @@ TEST(ThinGaps, AGapIsOpenedOnlyIfItSplitsNoPartAndAddsNoHandleBeyondTheSurfaces)
         Block b({0, 4});
         const GapOpening g = open_gaps(b.mesh, b.in_set, b.gaps, 0);
         EXPECT_EQ(g.groups, 1u);
-        EXPECT_EQ(g.opened.size(), 0u);
-        EXPECT_EQ(open_gaps(b.mesh, b.in_set, b.gaps, 1).opened.size(), 1u);
+        EXPECT_EQ(g.opened_groups, 0u);
+        EXPECT_EQ(open_gaps(b.mesh, b.in_set, b.gaps, 1).opened_groups, 1u);
     }
-}
-
-// A 7 x 7 x 1 slab of hexes (cell i + 7 j) with three groups opened, as open_gaps leaves them
-// (largest first): a tunnel through the middle (24, 25) and two corner dents (0, then 6).
-struct Slab {
-    HexMesh mesh = make_grid(7, 7, 1);
-    std::vector<std::uint8_t> in_set = std::vector<std::uint8_t>(49, 1), in_gap = std::vector<std::uint8_t>(49, 0);
-    GapOpening opened;
-    explicit Slab(std::vector<std::vector<Cell>> groups = {{Cell(24), Cell(25)}, {Cell(0)}, {Cell(6)}}) {
-        opened.opened = std::move(groups);
-        for (const auto& group : opened.opened)
-            for (Cell c : group) {
-                in_set[static_cast<std::size_t>(c.idx())] = 0;
-                in_gap[static_cast<std::size_t>(c.idx())] = 1;
-            }
-    }
-};
-
-// A repair that, while hex `trigger` is out of the set (always, for -1), also takes out hex 36
-// (well inside the slab, away from the other holes): it bores a handle, as the manifold repair can
-// next to a channel.
-std::function<bool(std::vector<std::uint8_t>&)> boring_repair(int trigger, int& calls) {
-    return [trigger, &calls](std::vector<std::uint8_t>& set) {
-        ++calls;
-        if (trigger < 0 || !set[static_cast<std::size_t>(trigger)]) set[36] = 0;
-        return true;
-    };
-}
-
-TEST(ThinGaps, TheGroupWhoseRepairBoresAHandleIsClosedAgainAndTheSurfacesTunnelKept) {
-    Slab s;
-    int calls = 0;
-    const GapRepair r = repair_within_genus(s.mesh, s.in_set, s.in_gap, s.opened, 1, 1, boring_repair(0, calls));
-    // Repaired with every group open: the tunnel and hex 36, genus 2; with every group closed, 0.
-    // Closing the last group (6) leaves it at 2 and is undone; closing the dent at 0 stops the
-    // boring: genus 1, the tunnel's.
-    EXPECT_TRUE(r.repaired);
-    EXPECT_EQ(r.genus_before, 2);
-    EXPECT_EQ(r.genus, 1);
-    EXPECT_EQ(r.closed_groups, 1u);
-    EXPECT_EQ(r.closed_hexes, 1u);
-    EXPECT_EQ(r.repairs, 4u);
-    EXPECT_EQ(calls, 4);
-    EXPECT_EQ(r.kept_repair, 3u);
-    EXPECT_EQ(s.in_set[0], 1);
-    EXPECT_EQ(s.in_set[36], 1);
-    EXPECT_EQ(s.in_set[6], 0);
-    EXPECT_EQ(s.in_set[24], 0);
-    EXPECT_EQ(s.in_set[25], 0);
-    EXPECT_EQ(s.in_gap[0], 0);
-    EXPECT_EQ(s.in_gap[6], 1);
-    EXPECT_EQ(s.in_gap[24], 1);
-}
-
-TEST(ThinGaps, WithNoClosingThatKeepsTheSurfacesGenusAllGroupsAreClosedInTurn) {
-    // Here the repair bores while the tunnel is open: closing a dent changes nothing, closing the
-    // tunnel would go below the surface's genus 1, so the first pass keeps nothing and the second
-    // closes the groups in the same order until the genus is at most 1.
-    Slab s;
-    int calls = 0;
-    const GapRepair r = repair_within_genus(s.mesh, s.in_set, s.in_gap, s.opened, 1, 1, boring_repair(24, calls));
-    EXPECT_EQ(r.genus_before, 2);
-    EXPECT_EQ(r.genus, 0);
-    EXPECT_EQ(r.closed_groups, 3u);
-    EXPECT_EQ(r.closed_hexes, 4u);
-    EXPECT_EQ(r.repairs, 8u);
-    EXPECT_EQ(r.kept_repair, 7u);
-    for (std::uint8_t f : s.in_set) EXPECT_EQ(f, 1);
-    for (std::uint8_t f : s.in_gap) EXPECT_EQ(f, 0);
-}
-
-TEST(ThinGaps, ARepairedSetWithinTheGenusOrWithHandlesNotTheGapsDoingIsLeftAsTheRepairMadeIt) {
-    Slab s;
-    int calls = 0;
-    const GapRepair r = repair_within_genus(s.mesh, s.in_set, s.in_gap, s.opened, 1, 2, boring_repair(0, calls));
-    EXPECT_EQ(r.genus_before, 2);
-    EXPECT_EQ(r.genus, 2);
-    EXPECT_EQ(r.closed_groups, 0u);
-    EXPECT_EQ(r.repairs, 1u);
-    EXPECT_EQ(s.in_set[36], 0);
-    EXPECT_EQ(s.in_set[0], 0);
-    // A handle the repair bores whatever the gaps (the classification's own): the set with every
-    // group closed has it too, so the dents stay open.
-    Slab d({{Cell(0)}, {Cell(6)}});
-    const GapRepair own = repair_within_genus(d.mesh, d.in_set, d.in_gap, d.opened, 0, 0, boring_repair(-1, calls));
-    EXPECT_EQ(own.genus_before, 1);
-    EXPECT_EQ(own.genus, 1);
-    EXPECT_EQ(own.closed_groups, 0u);
-    EXPECT_EQ(own.repairs, 2u);
-    EXPECT_EQ(own.kept_repair, 0u);
-    EXPECT_EQ(d.in_set[0], 0);
-    EXPECT_EQ(d.in_set[6], 0);
-    EXPECT_EQ(d.in_gap[0], 1);
-    EXPECT_EQ(d.in_gap[6], 1);
-    // A repair that fails: nothing is tried after it.
-    Slab t;
-    const GapRepair failed = repair_within_genus(t.mesh, t.in_set, t.in_gap, t.opened, 1, 1, [](std::vector<std::uint8_t>&) { return false; });
-    EXPECT_FALSE(failed.repaired);
-    EXPECT_EQ(failed.repairs, 1u);
-    EXPECT_EQ(failed.closed_groups, 0u);
 }
 
 TEST(SurfaceToHex, ATunnelNarrowerThanACellIsKeptOpen) {

@@ -34,14 +34,4 @@ std::vector<std::uint8_t> cell_mask(const HexMesh& mesh, std::span<const Cell> s
 /// set size (plus a mask over the cell slots).
 HexSetBoundary hex_set_boundary(const HexMesh& mesh, std::span<const Cell> set);
 
-struct BoundaryTopology {
-    std::size_t components = 0;  ///< connected parts of the boundary quad surface
-    int genus = 0;               ///< its genus, summed over the parts
-};
-
-/// Components and genus of the boundary of `set`, which must be manifold (hex_set_boundary's
-/// manifold()): a closed quad surface, chi = V - E + F with E = 2F, and chi = 2 - 2 genus per
-/// component. The solid's handles when it has no cavity. Cost: that of hex_set_boundary.
-BoundaryTopology boundary_topology(const HexMesh& mesh, std::span<const Cell> set);
-
 }  // namespace hexsheet

@@ -74,9 +74,8 @@ struct SurfaceToHexOptions {
     /// Hexes the middle of a gap or tunnel at most this many cells wide passes through are moved
     /// outside after the classification (find_gap_cells), so the mesh does not close over it; a
     /// group of them that would split a part off or give the mesh more handles than the surface
-    /// has stays inside (open_gaps), and one whose channel the manifold repair widens into such a
-    /// handle is closed again (repair_within_genus). Only with GroupRule::winding or fraction (the
-    /// paper's modes are kept as the paper has them). 0: none.
+    /// has stays inside (open_gaps). Only with GroupRule::winding or fraction (the paper's modes
+    /// are kept as the paper has them). 0: none.
     double open_gaps = 1.0;
     /// A gap is opened only where the solid on both sides of it is at least this many cells thick:
     /// between thinner parts (fingers, antler tines) opening it takes their hexes away.

@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <vector>
 
 #include "hexsheet/hex/mesh.h"
@@ -41,9 +40,8 @@ GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in
 
 struct GapOpening {
     std::size_t groups = 0;         ///< groups of gap hexes (connected through shared nodes)
+    std::size_t opened_groups = 0;  ///< of them, moved outside
     std::size_t hexes = 0;          ///< hexes moved outside
-    /// The groups moved outside, in the order they were (largest first).
-    std::vector<std::vector<Cell>> opened;
 };
 
 /// Moves the groups of `gaps` (hexes connected through shared nodes) out of `in_set`, largest
@@ -55,32 +53,5 @@ struct GapOpening {
 /// handles are parts minus Euler characteristic (cavities, which the pipeline fills, are not
 /// counted). Cost: a pass over the set's hexes per group.
 GapOpening open_gaps(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, const GapCells& gaps, long max_handles);
-
-struct GapRepair {
-    std::size_t closed_groups = 0;  ///< groups of the opening closed again
-    std::size_t closed_hexes = 0;   ///< their hexes
-    int genus_before = 0;           ///< the repaired set's boundary genus with every group open
-    int genus = 0;                  ///< the same as the set is left
-    std::size_t repairs = 0;        ///< calls of `repair`
-    std::size_t kept_repair = 0;    ///< the call (from 0) whose result the set holds
-    bool repaired = false;          ///< that call succeeded
-};
-
-/// Repairs `in_set` (the groups of `opened` moved out of it, their hexes flagged in `in_gap`, one
-/// flag per cell slot) with `repair`, and judges the topology of the repaired set, which
-/// open_gaps cannot: where a channel it opened meets the rest only at an edge or a node, the
-/// repair's moves can bore handles the surface does not have (femur at 120k hexes: genus 4, its
-/// surface 2). The genus allowed is the larger of `max_genus` and the repaired set's with every
-/// group closed (one more repair, made only if the first result is above max_genus). While the
-/// repaired set's boundary genus is above that, groups are closed again (back into the set, their
-/// `in_gap` flags cleared), the last opened (the smallest) first, and the set repaired anew: a
-/// closing is kept only if it lowers the genus but not below `min_genus` (the surface's: its own
-/// tunnels stay open); if a pass over the groups leaves the genus too high, a second closes them
-/// in the same order until it is not. `repair` repairs the set it is given in place and returns
-/// false if it could not; a trial it fails on is not kept, and if the first call fails the set is
-/// left as it made it. Cost: one call of `repair` and a boundary pass, and, only while the genus
-/// is too high, one more of each per group tried.
-GapRepair repair_within_genus(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, std::vector<std::uint8_t>& in_gap, const GapOpening& opened,
-                              int min_genus, int max_genus, const std::function<bool(std::vector<std::uint8_t>&)>& repair);
 
 }  // namespace hexsheet
