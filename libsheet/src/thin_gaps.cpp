@@ -73,8 +73,15 @@ GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in
             for (int j = 0; i + j < k; ++j) {
                 const double u = (i + 1.0 / 3.0) / k, v = (j + 1.0 / 3.0) / k;
                 const Vec3 s = a + (b - a) * u + (c - a) * v;
+                // The farthest probe first: no part of the surface lies within its distance r of
+                // it, and a nearer probe at d finds a wall only within 0.9 d of itself, a ball
+                // inside that empty one when r >= probe_max - 0.1 d (what a flat or convex
+                // stretch gives: r = probe_max). Such probes are not made; the result is the same.
+                const SurfacePoint farthest = surface.closest(s + normal * probe_max);
                 for (double d = 0.125 * probe_max; d <= probe_max * (1.0 + 1e-12); d *= 2.0) {
-                    const SurfacePoint other = surface.closest(s + normal * d);
+                    const bool last = d >= probe_max * (1.0 - 1e-12);
+                    if (!last && farthest.distance >= probe_max - 0.1 * d) continue;
+                    const SurfacePoint other = last ? farthest : surface.closest(s + normal * d);
                     if (!(other.distance < 0.9 * d) || !(dot(other.normal, normal) < -0.8)) continue;
                     if (thin_below(s, normal) || thin_below(other.point, other.normal)) break;
                     middles[t].push_back((s + other.point) * 0.5);

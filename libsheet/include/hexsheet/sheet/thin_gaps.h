@@ -32,9 +32,10 @@ struct GapCells {
 /// `solid_cells` h thick (the same probe inwards, at that depth, a half and a quarter of it, finds
 /// no other part of the surface nearer than 0.9 of the depth; 0: any thickness), its middle lies
 /// outside the surface (winding number below 1/2), and a hex of the set holds the middle in its
-/// bounding box (half-open, so a middle on a face belongs to one hex). Cost: up to seven
-/// closest-point queries per sample, in parallel over `threads` (0: all cores), and a winding
-/// number per gap found.
+/// bounding box (half-open, so a middle on a face belongs to one hex). Cost: one closest-point
+/// query per sample where the farthest probe shows the nearer ones cannot find a wall (flat and
+/// convex stretches), up to seven elsewhere, in parallel over `threads` (0: all cores), and a
+/// winding number per gap found.
 GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in_set, const TriangleSurface& surface, const WindingNumber& winding,
                         double max_width = 1.0, double solid_cells = 1.0, int threads = 0);
 
