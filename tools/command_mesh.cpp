@@ -125,7 +125,7 @@ void register_mesh(CLI::App& app) {
         std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
-               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin,
+               cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin, refine_missed = defaults.refine_missed,
                refine_budget = defaults.refine_budget,
                staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size;
@@ -194,6 +194,12 @@ void register_mesh(CLI::App& app) {
                         "Refine the grid in 27 (conformal, graded) around the cells where the solid or a gap is thinner than this many "
                         "cells, so thin parts get cells of a third (experimental; 0: a uniform grid; not with --background or --keep "
                         "both)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--refine-missed", options->refine_missed,
+                        "Refine the grid in 27, as --refine-thin does, around the parts of the surface a uniform grid would miss by more "
+                        "than this many cells (no cell centre inside the surface that near: a tail, a finger, an antler's tip; "
+                        "experimental; 0: not; not with --background or --keep both)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--refine-budget", options->refine_budget,
@@ -272,6 +278,7 @@ void register_mesh(CLI::App& app) {
         so.cover_reach = options->cover_reach;
         so.quality_floor = options->quality_floor;
         so.refine_thin = options->refine_thin;
+        so.refine_missed = options->refine_missed;
         so.refine_budget = options->refine_budget;
         so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;

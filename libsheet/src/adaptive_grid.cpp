@@ -16,7 +16,7 @@ Result<AdaptiveGrid> make_adaptive_grid(const Vec3& box_min, const Vec3& box_max
         auto grid = make_background_grid(box_min, box_max, volume, area, grid_options, band);
         if (!grid) return grid.error();
         AdaptiveGrid a;
-        a.thin = mark_thin_parts(*grid, surface, refinement.thin_cells * grid->size);
+        a.thin = mark_parts_to_refine(*grid, surface, winding, refinement, threads);
         if (refinement.budget > 0.0 && a.thin.boxes > 0) fit_refinement_budget(a.thin, *grid, winding, refinement.budget * target, threads);
         // A trial is sized by the centres of the hexes its refinement would make; only the grid
         // chosen is refined (below).

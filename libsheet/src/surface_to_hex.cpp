@@ -71,6 +71,14 @@ std::vector<double> shortest_incident_edge(const HexMesh& mesh) {
     return shortest;
 }
 
+// Which parts the grid is refined around (refine_thin, refine_missed), for the progress line.
+std::string refined_where(double thin, double missed) {
+    std::string text;
+    if (thin > 0.0) text = "in parts thinner than " + std::to_string(thin) + " cells";
+    if (missed > 0.0) text += (text.empty() ? "" : " or ") + std::string("a uniform grid misses by more than ") + std::to_string(missed) + " cells";
+    return text;
+}
+
 // The hexes of one transition template of a refined grid (`transition_of`: per cell, its grid
 // cell or -1) go in or out together, by the share of the template's volume that is in: the surface
 // then meets a template at its cell's faces (split into 1, 3, 7 or 9 quads), never at its slanted
@@ -371,8 +379,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
     std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
-    if (options.refine_thin > 0.0 && (options.background || options.keep == KeepSides::both))
-        report.notes.push_back("the grid is not refined around thin parts (refine_thin) with a given background or both sides kept");
+    const bool refine = options.refine_thin > 0.0 || options.refine_missed > 0.0;
+    if (refine && (options.background || options.keep == KeepSides::both))
+        report.notes.push_back("the grid is not refined around thin parts (refine_thin, refine_missed) with a given background or both sides kept");
     if (options.background) {
         mesh = *options.background;
         report.size = mean_edge_length(mesh);
@@ -390,9 +399,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         // the surface); keeping both sides needs the whole box.
         const GridBand band{*surface, winding.value(), options.grid_band};
         const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
-        if (options.refine_thin > 0.0 && options.keep == KeepSides::inside) {
+        if (refine && options.keep == KeepSides::inside) {
             auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding.value(), grid_options,
-                                               ThinRefinement{options.refine_thin, options.refine_budget},
+                                               ThinRefinement{options.refine_thin, options.refine_budget, options.refine_missed},
                                                options.threads, say, banded ? &band : nullptr);
             if (!adaptive) return adaptive.error();
             report.size = adaptive->grid.size;
@@ -407,7 +416,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
                 mesh = std::move(adaptive->refined->mesh);
                 say("grid: " + count_text(report.refined_cells) + " cubes split in 27 and " + count_text(report.transition_cells) +
                     " graded around them, in " + count_text(adaptive->thin.boxes) + " boxes around the " + count_text(adaptive->thin.thin_samples) +
-                    " triangles in parts thinner than " + std::to_string(options.refine_thin) + " cells");
+                    " triangles " + refined_where(options.refine_thin, options.refine_missed));
             } else {
                 mesh = std::move(adaptive->grid.mesh);
             }

@@ -8,13 +8,28 @@
 
 namespace hexsheet {
 
-ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
-    ThinPartMarks out;
-    const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+namespace {
+
+// The grid cell i + nx (j + ny k) holding p, or -1 outside the grid.
+std::int64_t cell_holding(const BackgroundGrid& grid, const Vec3& p) {
+    const Vec3 g = (p - grid.lo) / grid.size;
+    const double i = std::floor(g.x), j = std::floor(g.y), k = std::floor(g.z);
+    if (!(i >= 0 && j >= 0 && k >= 0 && i < grid.nx && j < grid.ny && k < grid.nz)) return -1;
+    return static_cast<std::int64_t>(i) + static_cast<std::int64_t>(grid.nx) * (static_cast<std::int64_t>(j) + static_cast<std::int64_t>(grid.ny) * static_cast<std::int64_t>(k));
+}
+
+Vec3 triangle_centre(const TriangleSurface& surface, std::size_t t) {
+    const auto points = surface.points();
+    const auto& tri = surface.triangles()[t];
+    return (points[static_cast<std::size_t>(tri[0])] + points[static_cast<std::size_t>(tri[1])] + points[static_cast<std::size_t>(tri[2])]) / 3.0;
+}
+
+// Per triangle: the grid cell holding its centre if the part or the gap there is thinner than
+// `thickness`, else -1.
+std::vector<std::int64_t> thin_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
     const auto points = surface.points();
     const auto triangles = surface.triangles();
     const double half = 0.5 * thickness;
-    // Per triangle: the grid cell holding its centre if the part or the gap there is thin, else -1.
     std::vector<std::int64_t> cell_of(triangles.size(), -1);
     tbb::parallel_for(std::size_t{0}, triangles.size(), [&](std::size_t t) {
         const auto& tri = triangles[t];
@@ -33,11 +48,78 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
             return false;
         };
         if (!thin_towards(-1.0) && !thin_towards(1.0)) return;
-        const Vec3 g = (centre - grid.lo) / grid.size;
-        const double i = std::floor(g.x), j = std::floor(g.y), k = std::floor(g.z);
-        if (!(i >= 0 && j >= 0 && k >= 0 && i < nx && j < ny && k < nz)) return;
-        cell_of[t] = static_cast<std::int64_t>(i) + static_cast<std::int64_t>(nx) * (static_cast<std::int64_t>(j) + static_cast<std::int64_t>(ny) * static_cast<std::int64_t>(k));
+        cell_of[t] = cell_holding(grid, centre);
     });
+    return cell_of;
+}
+
+// A missed part joins the part the grid holds within about a cell beyond its last missed
+// sample: its box reaches that far, or its refined cells may end apart from the coarse solid.
+constexpr int missed_margin = 1;
+
+// Per triangle: the grid cell holding its centre if no grid cell within two cells of that one
+// that has its centre inside the surface (winding number above 1/2) comes nearer than `reach`
+// to the triangle's centre, else -1. On a flat stretch, at any angle to the grid, the cells
+// inside come within 0.87 of a cell (half a cube's diagonal: the cube holding the point that
+// deep below the surface has its centre inside). Each cell centre's winding number is taken once.
+std::vector<std::int64_t> missed_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
+                                              double reach, int threads) {
+    const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+    const std::size_t triangles = surface.triangles().size();
+    std::vector<std::int64_t> cell_of(triangles, -1);
+    auto ijk = [&](std::int64_t cell) {
+        return std::array<int, 3>{static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (static_cast<std::int64_t>(nx) * ny))};
+    };
+    auto around = [&](std::int64_t cell, auto&& visit) {
+        const auto c = ijk(cell);
+        for (int k = std::max(c[2] - 2, 0); k <= std::min(c[2] + 2, nz - 1); ++k)
+            for (int j = std::max(c[1] - 2, 0); j <= std::min(c[1] + 2, ny - 1); ++j)
+                for (int i = std::max(c[0] - 2, 0); i <= std::min(c[0] + 2, nx - 1); ++i)
+                    visit(i + static_cast<std::int64_t>(nx) * (j + static_cast<std::int64_t>(ny) * k), i, j, k);
+    };
+    std::vector<std::int64_t> home(triangles, -1);
+    tbb::parallel_for(std::size_t{0}, triangles, [&](std::size_t t) { home[t] = cell_holding(grid, triangle_centre(surface, t)); });
+    // 0: not near the surface, 1: near, to be classified, 2: near and inside.
+    std::vector<std::uint8_t> state(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
+    std::vector<std::int64_t> near;
+    for (std::int64_t h : home)
+        if (h >= 0)
+            around(h, [&](std::int64_t n, int, int, int) {
+                if (state[static_cast<std::size_t>(n)]) return;
+                state[static_cast<std::size_t>(n)] = 1;
+                near.push_back(n);
+            });
+    std::vector<Vec3> centres(near.size());
+    for (std::size_t i = 0; i < near.size(); ++i) {
+        const auto c = ijk(near[i]);
+        centres[i] = grid.lo + Vec3{c[0] + 0.5, c[1] + 0.5, c[2] + 0.5} * grid.size;
+    }
+    const std::vector<double> w = winding.at(centres, threads);
+    for (std::size_t i = 0; i < near.size(); ++i)
+        if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = 2;
+    tbb::parallel_for(std::size_t{0}, triangles, [&](std::size_t t) {
+        if (home[t] < 0) return;
+        const Vec3 s = triangle_centre(surface, t);
+        bool covered = false;
+        around(home[t], [&](std::int64_t n, int i, int j, int k) {
+            if (covered || state[static_cast<std::size_t>(n)] != 2) return;
+            // The distance from s to the cube of cell (i, j, k).
+            const Vec3 d = (s - grid.lo) / grid.size - Vec3{i + 0.5, j + 0.5, k + 0.5};
+            const Vec3 out{std::max(std::abs(d.x) - 0.5, 0.0), std::max(std::abs(d.y) - 0.5, 0.0), std::max(std::abs(d.z) - 0.5, 0.0)};
+            covered = length(out) * grid.size < reach;
+        });
+        if (!covered) cell_of[t] = home[t];
+    });
+    return cell_of;
+}
+
+// The boxes around the cells `cell_of` holds (per triangle, -1 for none), each grown by `margin`
+// cells, and their marks.
+ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::int64_t>& cell_of, int margin) {
+    ThinPartMarks out;
+    const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+    const auto points = surface.points();
+    const auto triangles = surface.triangles();
     // The thin cells, then boxes around them: each group of thin cells within two cells of each
     // other gets its bounding box, and boxes that a cell could touch both of are merged, until
     // none can. Every cell outside the boxes then touches at most one box, at a node, an edge or a
@@ -82,6 +164,11 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
                             stack.push_back(n);
                         }
             }
+            for (std::size_t a = 0; a < 3; ++a) {
+                const int n = a == 0 ? nx : a == 1 ? ny : nz;
+                box.lo[a] = std::max(box.lo[a] - margin, 0);
+                box.hi[a] = std::min(box.hi[a] + margin, n - 1);
+            }
             boxes.push_back(box);
         }
     }
@@ -123,6 +210,28 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
     out.box_list = std::move(boxes);
     mark_boxes(out, grid);
     return out;
+}
+
+}  // namespace
+
+ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
+    return boxes_around(grid, surface, thin_sample_cells(grid, surface, thickness), 0);
+}
+
+ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads) {
+    return boxes_around(grid, surface, missed_sample_cells(grid, surface, winding, reach, threads), missed_margin);
+}
+
+ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
+                                   const ThinRefinement& refinement, int threads) {
+    std::vector<std::int64_t> cell_of(surface.triangles().size(), -1);
+    if (refinement.thin_cells > 0.0) cell_of = thin_sample_cells(grid, surface, refinement.thin_cells * grid.size);
+    if (refinement.missed_cells > 0.0) {
+        const std::vector<std::int64_t> missed = missed_sample_cells(grid, surface, winding, refinement.missed_cells * grid.size, threads);
+        for (std::size_t t = 0; t < cell_of.size(); ++t)
+            if (cell_of[t] < 0) cell_of[t] = missed[t];
+    }
+    return boxes_around(grid, surface, cell_of, refinement.missed_cells > 0.0 ? missed_margin : 0);
 }
 
 std::size_t ThinBox::cells() const {

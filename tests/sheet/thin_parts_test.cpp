@@ -59,6 +59,61 @@ TEST(ThinParts, ANarrowGapIsFoundWhereItsWallsFaceEachOther) {
                 }
 }
 
+// A unit ball with a needle 0.16 thick along x from inside it to x = 2, its axis on a line of
+// grid nodes of the cells of 0.2 around it: no cell centre lies in the needle (the nearest sit
+// 0.1 off its axis in y and in z, 0.14 from it), so a uniform grid holds none of it beyond the
+// ball; refined in 27, centres 0.047 off its axis lie in it from x = 1 to 1.9.
+TriangleArrays ball_with_a_needle() {
+    TriangleArrays t = cases::icosphere(4, 1.0), needle = cases::icosphere(4, 1.0);
+    const std::int32_t offset = static_cast<std::int32_t>(t.points.size());
+    for (const Vec3& p : needle.points) t.points.push_back({1.45 + 0.55 * p.x, 0.08 * p.y, 0.08 * p.z});
+    for (const auto& tri : needle.triangles) t.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
+    // The needle stays within the ball's extent in y and z: moving it there leaves the grid as is.
+    const BackgroundGrid g = test::grid_around(t, 0.2);
+    const double y = g.lo.y + std::round(-g.lo.y / g.size) * g.size, z = g.lo.z + std::round(-g.lo.z / g.size) * g.size;
+    for (std::size_t i = static_cast<std::size_t>(offset); i < t.points.size(); ++i) t.points[i] += Vec3{0.0, y, z};
+    return t;
+}
+
+TEST(ThinParts, WhatAUniformGridMissesIsFoundAndWhatItHoldsIsNot) {
+    const TriangleArrays model = ball_with_a_needle();
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    const BackgroundGrid g = grid_around(model, 0.2);
+    std::size_t centres_in_needle = 0;
+    for (Cell c : g.mesh.cells()) {
+        const Vec3 p = g.mesh.cell_centre(c);
+        centres_in_needle += p.x > 1.0 && winding.at(p) > 0.5;
+    }
+    ASSERT_EQ(centres_in_needle, 0u) << "the case needs a needle the grid misses";
+    const ThinPartMarks m = mark_missed_parts(g, surface, winding, 1.5 * g.size, 1);
+    // The needle's part beyond 1.5 cells of the ball's cells, and nothing of the ball.
+    EXPECT_GT(m.thin_samples, 0u);
+    EXPECT_LT(m.thin_samples, model.triangles.size() / 2);
+    EXPECT_EQ(m.boxes, 1u);
+    std::size_t marked = 0;
+    for (int k = 0; k <= g.nz; ++k)
+        for (int j = 0; j <= g.ny; ++j)
+            for (int i = 0; i <= g.nx; ++i)
+                if (m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))]) {
+                    ++marked;
+                    const Vec3 node = g.lo + Vec3{double(i), double(j), double(k)} * g.size;
+                    // The box reaches a cell past the last missed sample, towards the ball.
+                    EXPECT_GT(node.x, 0.7) << "a node marked on the ball";
+                    EXPECT_LT(std::max(std::abs(node.y), std::abs(node.z)), 0.6) << "a node marked far from the needle";
+                }
+    EXPECT_GT(marked, 0u);
+    std::vector<std::uint8_t> closed = m.marks;
+    EXPECT_EQ(close_refinement_marks(g.nx, g.ny, g.nz, closed), 0u);
+    // A disc thinner than the cells that the grid's centres still hold is thin but not missed.
+    const TriangleArrays held = disc(0.1);
+    const TriangleSurface held_surface = surface_of(held);
+    const WindingNumber held_winding(held_surface.points(), held_surface.triangles());
+    const BackgroundGrid hg = grid_around(held, 0.2);
+    EXPECT_GT(mark_thin_parts(hg, held_surface, 0.2).thin_samples, 0u);
+    EXPECT_EQ(mark_missed_parts(hg, held_surface, held_winding, 1.5 * hg.size, 1).thin_samples, 0u);
+}
+
 // A thin disc above two balls with a narrow gap between them: two boxes to refine. The disc's box
 // is nearly all thin surface and holds few cells inside; the gap's box holds a few thin triangles
 // and the balls' cells around them.
@@ -196,6 +251,27 @@ TEST(SurfaceToHex, RefineThinIsNotAppliedWithBothSidesKeptAndSaysSo) {
     bool noted = false;
     for (const std::string& n : r->report.notes) noted = noted || n.find("not refined around thin parts") != std::string::npos;
     EXPECT_TRUE(noted);
+}
+
+TEST(SurfaceToHex, RefiningWhereTheGridMissesTheSurfaceBringsTheMeshToANeedle) {
+    const TriangleSurface surface = surface_of(ball_with_a_needle());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    EXPECT_EQ(uniform->report.refined_cells, 0u);
+    ASSERT_GT(uniform->report.fidelity.surface_to_mesh, 0.5) << "the case needs a needle the uniform grid loses";
+    options.refine_missed = 1.5;
+    auto refined = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(refined)) << refined.error().message;
+    test::expect_valid(refined->mesh, "ball with a needle, refined where missed");
+    EXPECT_GT(refined->report.refined_cells, 0u);
+    std::size_t inverted = 0;
+    for (Cell c : refined->mesh.cells()) inverted += hex_scaled_jacobian(refined->mesh.cell_points(c)) <= 0.0;
+    EXPECT_EQ(inverted, 0u);
+    EXPECT_LT(refined->report.fidelity.surface_to_mesh, 0.5 * uniform->report.fidelity.surface_to_mesh);
+    EXPECT_EQ(refined->report.size, uniform->report.size);  // a given size is kept
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -126,6 +127,60 @@ TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
     EXPECT_EQ(refined_cells("--refine-thin 1 --refine-budget 0.25"), 0);
     EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin -1").status, 0);
     EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin 1 --refine-budget -1").status, 0);
+}
+
+// A unit ball (UV, as write_sphere_off) and a needle 0.16 thick along z from inside it to z = 2,
+// its axis on the line x = y = 0.1: with --size 0.2 the grid's nodes lie on that line (the box
+// is [-1, 1] across, 11 cells of 0.2 from -1.1), so no cell centre lies in the needle (the nearest
+// sit 0.14 from its axis) and a uniform grid holds none of it beyond the ball.
+void write_ball_and_needle_off(const std::filesystem::path& path) {
+    const int rings = 24, segments = 48, points = 2 + (rings - 1) * segments, triangles = 2 * segments * (rings - 1);
+    std::ofstream off(path);
+    off << "OFF\n" << 2 * points << " " << 2 * triangles << " 0\n";
+    const std::array<std::array<double, 6>, 2> parts{{{0, 0, 0, 1, 1, 1}, {0.1, 0.1, 1.45, 0.08, 0.08, 0.55}}};  // centre, radii
+    for (const auto& e : parts) {
+        off << e[0] << " " << e[1] << " " << e[2] + e[5] << "\n";
+        for (int i = 1; i < rings; ++i)
+            for (int j = 0; j < segments; ++j) {
+                const double t = std::numbers::pi * i / rings, p = 2 * std::numbers::pi * j / segments;
+                off << e[0] + e[3] * std::sin(t) * std::cos(p) << " " << e[1] + e[4] * std::sin(t) * std::sin(p) << " " << e[2] + e[5] * std::cos(t) << "\n";
+            }
+        off << e[0] << " " << e[1] << " " << e[2] - e[5] << "\n";
+    }
+    for (int part = 0; part < 2; ++part) {
+        const int o = part * points;
+        auto ring = [&](int i, int j) { return o + 1 + (i - 1) * segments + (j % segments); };
+        auto tri = [&](int a, int b, int c) { off << "3 " << a << " " << b << " " << c << "\n"; };
+        for (int j = 0; j < segments; ++j) tri(o, ring(1, j), ring(1, j + 1));
+        for (int i = 1; i < rings - 1; ++i)
+            for (int j = 0; j < segments; ++j) {
+                tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
+                tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
+            }
+        for (int j = 0; j < segments; ++j) tri(o + points - 1, ring(rings - 1, j + 1), ring(rings - 1, j));
+    }
+}
+
+TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
+    // Without --refine-missed the mesh stops at the ball, about 1 short of the needle's tip; with
+    // it the grid is refined there (reported in the JSON) and the mesh reaches the needle.
+    const auto dir = temp_dir();
+    write_ball_and_needle_off(dir / "needle.off");
+    auto mesh = [&](const std::string& options) {
+        CommandResult r = run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "needle.vtu").string() + " --size 0.2 --threads 1 --json " + options);
+        EXPECT_EQ(r.status, 0) << r.out;
+        auto j = nlohmann::json::parse(r.out, nullptr, false);
+        EXPECT_FALSE(j.is_discarded()) << r.out;
+        EXPECT_EQ(j.value("inverted", -1), 0);
+        return j;
+    };
+    const auto uniform = mesh(""), refined = mesh("--refine-missed 1");
+    ASSERT_FALSE(uniform.is_discarded() || refined.is_discarded());
+    EXPECT_EQ(uniform["refinement"].value("refined_cells", -1), 0);
+    EXPECT_GT(refined["refinement"].value("refined_cells", -1), 0);
+    ASSERT_GT(uniform.value("surface_to_mesh", 0.0), 0.5) << "the case needs a needle the uniform grid loses";
+    EXPECT_LT(refined.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
+    EXPECT_NE(run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-missed -1").status, 0);
 }
 
 // A torus around the z axis (tube radius r around the circle of radius R), outward.

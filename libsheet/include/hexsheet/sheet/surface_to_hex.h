@@ -50,6 +50,10 @@ struct SurfaceToHexOptions {
     /// parts get cells of a third. 0: a uniform grid. Not applied (a note says so) to a given
     /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
+    /// The grid is 3-refined, as with refine_thin, around the surface a uniform grid would miss
+    /// by more than this many cells: where no cell centre inside the surface lies that near
+    /// (mark_missed_parts: a tail or an antler's tip thinner than a cell). 0: not.
+    double refine_missed = 0.0;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
     /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget
     /// of 1/4 met the contract on fewer models, docs/benchmarks.md).

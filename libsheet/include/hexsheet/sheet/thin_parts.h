@@ -59,9 +59,26 @@ void mark_boxes(ThinPartMarks& thin, const BackgroundGrid& grid);
 /// uniform grid would give it (a budget of 1/4 leaves it 3/4 of the hexes: cells (4/3)^(1/3), about
 /// 1.1 times as large, if the estimate holds).
 struct ThinRefinement {
-    double thin_cells = 1.0;  ///< refine where the solid or a gap is thinner than this many cells
-    double budget = 0.0;      ///< hexes the refinement may add, as a share of the target; 0 or less: no limit
+    double thin_cells = 1.0;    ///< refine where the solid or a gap is thinner than this many cells; 0: not by thickness
+    double budget = 0.0;        ///< hexes the refinement may add, as a share of the target; 0 or less: no limit
+    double missed_cells = 0.0;  ///< refine where the grid would miss the surface by more than this many cells (mark_missed_parts); 0: not
 };
+
+/// Finds the grid cells holding a triangle centre that no grid cell with its centre inside the
+/// surface (winding number above 1/2) comes within `reach` of (the distance to the cell's cube),
+/// among the cells within two cells of it: the parts of the surface a uniform grid at this size
+/// would miss (a tail, a finger, an antler's tip thinner than a cell), and nothing where the
+/// grid's solid reaches the surface, however thin the part is there (on a flat stretch, at any
+/// angle, it comes within 0.87 cells). Boxes as mark_thin_parts, each grown by a cell: a missed
+/// part joins the part the grid holds there, and its refined cells should reach that far.
+/// Precondition: 0 < reach (beyond two cells it changes nothing). Cost: one winding number per
+/// cell within two cells of a triangle centre, in parallel.
+ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
+
+/// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0) and of
+/// mark_missed_parts (at refinement.missed_cells cells, if above 0) together, in boxes.
+ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
+                                   const ThinRefinement& refinement, int threads);
 
 /// Drops the boxes of `thin` worth least per hex added until the hexes they add are at most
 /// `max_added` (see ThinRefinement), and marks the rest (mark_boxes). `winding` tells the cells
