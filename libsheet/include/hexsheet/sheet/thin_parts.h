@@ -76,7 +76,8 @@ struct ThinRefinement {
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
 
 /// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0) and of
-/// mark_missed_parts (at refinement.missed_cells cells, if above 0) together, in boxes.
+/// mark_missed_parts (at refinement.missed_cells cells, if above 0) together, in boxes (grown by
+/// a cell, as mark_missed_parts', when missed parts are sought).
 ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
                                    const ThinRefinement& refinement, int threads);
 
