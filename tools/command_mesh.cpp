@@ -198,7 +198,7 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--refine-missed", options->refine_missed,
                         "Refine the grid in 27, as --refine-thin does, around the parts of the surface a uniform grid would miss by more "
-                        "than this many cells (no cell centre inside the surface that near: a tail, a finger, an antler's tip; "
+                        "than this many cells (no cell inside the surface that near: a tail, a finger, an antler's tip; "
                         "experimental; 0: not; not with --background or --keep both)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
