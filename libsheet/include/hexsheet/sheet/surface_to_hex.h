@@ -51,8 +51,9 @@ struct SurfaceToHexOptions {
     /// background or with KeepSides::both. Experimental: docs/benchmarks.md.
     double refine_thin = 0.0;
     /// The grid is 3-refined, as with refine_thin, around the surface a uniform grid would miss
-    /// by more than this many cells: where no cell centre inside the surface lies that near
-    /// (mark_missed_parts: a tail or an antler's tip thinner than a cell). 0: not.
+    /// by more than this many cells: where no grid cell inside the surface comes that near
+    /// (mark_missed_parts: a tail or an antler's tip thinner than a cell). 0: not. Experimental:
+    /// docs/benchmarks.md.
     double refine_missed = 0.0;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
     /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget

@@ -95,7 +95,8 @@ struct AdaptiveGrid {
 };
 
 /// A background grid refined by 3 (refine_grid) around the parts of the surface thinner than
-/// `refinement.thin_cells` cells (mark_thin_parts), within its budget (fit_refinement_budget). The finished solid's hexes are estimated as the cells
+/// `refinement.thin_cells` cells or missed by more than `refinement.missed_cells` cells
+/// (mark_parts_to_refine), within its budget (fit_refinement_budget). The finished solid's hexes are estimated as the cells
 /// with their centre inside (`winding` > 1/2) plus a pillow layer of 1.5 hexes per cell face of
 /// surface area, nine times as many on the area in the refined boxes. With options.size 0 the
 /// cell size is searched (secant steps on log size against log estimate, five grids at most) for
