@@ -60,6 +60,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"volume_correction", {{"scale", r.volume_correction_scale}, {"max_offset", r.volume_correction_offset}}},
         {"placed_inverted", r.placed_inverted},
         {"pinned_nodes", r.pinned_nodes},
+        {"hole_nodes", r.hole_nodes},
         {"solid_hexes", r.solid_hexes},
         {"inverted", r.quality.inverted},
         {"min_scaled_jacobian", json_number(r.quality.min_scaled_jacobian)},

@@ -32,6 +32,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "weld_points.h"
+
 namespace hexsheet {
 namespace {
 
@@ -113,37 +115,6 @@ class ParityUnionFind {
 
 bool is_finite(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 CgalPoint to_cgal(const Vec3& p) { return {p.x, p.y, p.z}; }
-bool less_position(const Vec3& a, const Vec3& b) {
-    if (a.x != b.x) return a.x < b.x;
-    if (a.y != b.y) return a.y < b.y;
-    return a.z < b.z;
-}
-
-// For each point, the first point at exactly its position (itself when it is the first).
-std::vector<std::int32_t> weld_map(std::span<const Vec3> points, std::size_t& coincident) {
-    std::vector<std::int32_t> order(points.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
-        const Vec3& pa = points[static_cast<std::size_t>(a)];
-        const Vec3& pb = points[static_cast<std::size_t>(b)];
-        if (less_position(pa, pb)) return true;
-        if (less_position(pb, pa)) return false;
-        return a < b;
-    });
-    std::vector<std::int32_t> representative(points.size());
-    coincident = 0;
-    for (std::size_t i = 0; i < order.size(); ++i) {
-        const auto v = static_cast<std::size_t>(order[i]);
-        if (i > 0 && points[static_cast<std::size_t>(order[i - 1])] == points[v]) {
-            representative[v] = representative[static_cast<std::size_t>(order[i - 1])];
-            ++coincident;
-        } else {
-            representative[v] = order[i];
-        }
-    }
-    return representative;
-}
-
 bool proper(const Triangle& t) { return t[0] != t[1] && t[1] != t[2] && t[2] != t[0]; }
 
 Triangle sorted(Triangle t) {
@@ -336,7 +307,7 @@ SurfaceDiagnosis diagnose_surface(std::span<const Vec3> points, std::span<const 
     const std::size_t n_triangles = triangles.size();
 
     std::size_t coincident = 0;
-    const std::vector<std::int32_t> representative = weld_map(points, coincident);
+    const std::vector<std::int32_t> representative = detail::weld_map(points, coincident);
     d.coincident_vertices = coincident;
     d.coincident_vertices_welded = options.weld_coincident_vertices;
     std::vector<Triangle> welded(triangles.begin(), triangles.end());

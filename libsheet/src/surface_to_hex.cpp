@@ -24,6 +24,7 @@
 #include "hexsheet/sheet/hex_set_boundary.h"
 #include "hexsheet/sheet/manifold_repair.h"
 #include "hexsheet/sheet/staircase_smoothing.h"
+#include "hexsheet/sheet/surface_holes.h"
 #include "hexsheet/sheet/pillow.h"
 #include "hexsheet/sheet/thin_gaps.h"
 #include "hexsheet/sheet/thin_parts.h"
@@ -116,17 +117,38 @@ void group_transition_templates(const HexMesh& mesh, const std::vector<std::int3
 // lies nearer than 0.9 depth to a part of the surface facing the other way), the depth is halved,
 // twice at most: the copies of the two sides of a thin part would cross (30k hexes: bunny00's
 // ears, armadillo's fingers).
-void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std::vector<Vertex>& copies, const TriangleSurface& surface,
-                      double depth_in_cells, const std::vector<double>& cell_size) {
+// Where the surface has a hole wider than a cell, the winding number closes it away from any
+// triangle, and a node on that closure projected onto the surface folds its hexes over the
+// rim (lion.off at 30k hexes: 2,868 inverted as placed, 40 after the optimiser). A node over
+// such a hole stays where the grid put it, and its copy where the pillow did: one whose closest
+// point is on the rim of a hole wider than a cell, more than half a cell away, or one farther
+// than a cell from the surface (where there is surface, the grid's staircase keeps within a
+// cell of it: bunny00 and camel at 30k have none and 2 of about 9,000 nodes farther). Such
+// nodes are returned, for the optimiser to leave off the surface.
+std::vector<Vertex> place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std::vector<Vertex>& copies, const TriangleSurface& surface,
+                                     const SurfaceHoles& holes, double depth_in_cells, const std::vector<double>& cell_size) {
     std::vector<Vec3> placed(nodes.size()), below(nodes.size());
+    std::vector<std::uint8_t> over_hole(nodes.size(), 0);
+    double widest = 0.0;
+    for (const SurfaceHole& hole : holes.holes) widest = std::max(widest, hole.width());
     tbb::parallel_for(std::size_t{0}, nodes.size(), [&](std::size_t i) {
         const SurfacePoint q = surface.closest(mesh.position(nodes[i]));
+        const double h = cell_size[static_cast<std::size_t>(nodes[i].idx())];
+        if (widest > h && q.distance > 0.5 * h) {
+            const std::int32_t hole = holes.hole_at(q, surface.points(), surface.triangles());
+            if (q.distance > h || (hole >= 0 && holes.holes[static_cast<std::size_t>(hole)].width() > h)) {
+                over_hole[i] = 1;
+                placed[i] = mesh.position(nodes[i]);
+                below[i] = mesh.position(copies[i]);
+                return;
+            }
+        }
         placed[i] = q.point;
         if (!(squared_length(q.normal) > 0)) {
             below[i] = mesh.position(copies[i]);
             return;
         }
-        double d = depth_in_cells * cell_size[static_cast<std::size_t>(nodes[i].idx())];
+        double d = depth_in_cells * h;
         for (int halving = 0; halving < 2; ++halving) {
             const SurfacePoint other = surface.closest(q.point - q.normal * d);
             if (!(other.distance < 0.9 * d && dot(other.normal, q.normal) < 0.0)) break;
@@ -134,10 +156,13 @@ void place_on_surface(HexMesh& mesh, const std::vector<Vertex>& nodes, const std
         }
         below[i] = q.point - q.normal * d;
     });
+    std::vector<Vertex> left;
     for (std::size_t i = 0; i < nodes.size(); ++i) {
         mesh.set_position(nodes[i], placed[i]);
         mesh.set_position(copies[i], below[i]);
+        if (over_hole[i]) left.push_back(nodes[i]);
     }
+    return left;
 }
 
 // Removes from `inside` every face-connected component of fewer than max(min_hexes, share x the
@@ -549,7 +574,14 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
 
     // --- place ---
     detail::StageClock clock_place("place");
-    place_on_surface(mesh, interface_nodes, inner_copies, *surface, 0.5, local_size);
+    const std::vector<Vertex> over_holes =
+        place_on_surface(mesh, interface_nodes, inner_copies, *surface, find_surface_holes(surface->points(), surface->triangles()), 0.5, local_size);
+    report.hole_nodes = over_holes.size();
+    if (!over_holes.empty()) {
+        report.notes.push_back(count_text(over_holes.size()) + " boundary nodes span holes of the surface wider than a cell: they are not on the surface " +
+                               "(the mesh closes the holes where the generalised winding number does)");
+        say("place: " + count_text(over_holes.size()) + " nodes over holes wider than a cell left off the surface");
+    }
     {
         // Jacobi Laplacian of every node off the surface, the surface nodes held: 20 sweeps take
         // most of the fresh sheets' inverted hexes out (1,970 -> 151 on femur.off at 30k hexes).
@@ -594,6 +626,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
         if (options.keep == KeepSides::both)
             for (Vertex v : interface_nodes) constraints->set_role(v, VertexRole::surface);
         for (Vertex v : pinned) constraints->set_role(v, VertexRole::fixed);
+        // Over a hole there is no surface to slide on: those nodes move freely.
+        for (Vertex v : over_holes) constraints->set_role(v, VertexRole::free);
         std::vector<std::uint8_t> held(mesh.vertex_slots(), 0);
         if (!options.slide)
             for (Vertex v : interface_nodes)
@@ -815,7 +849,13 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     }
 
     // --- volume ---
-    if (options.correct_volume) {
+    if (options.correct_volume && report.hole_nodes > 0) {
+        // The surface's enclosed volume depends on where its holes are closed, which the mesh
+        // does its own way: there is no volume to match.
+        report.notes.push_back("the volume is not corrected: the mesh closes holes of the surface, whose enclosed volume is then not defined "
+                               "(the volume change says how the two differ)");
+        say("volume: not applied (the mesh spans holes of the surface)");
+    } else if (options.correct_volume) {
         detail::StageClock clock_volume("volume");
         const detail::VolumeCorrection vc = detail::correct_volume(mesh, cells_where_material(mesh, 1), *surface, std::abs(enclosed_volume(*surface)),
                                                                 options.quality_floor);

@@ -66,5 +66,25 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
                                                                   Case{"hand.off", 6000, 0, 0.0225}),
                          [](const auto& info) { return std::filesystem::path(info.param.file).stem().string(); });
 
+// An open model: the mannequin's one hole is a third of its diagonal across. Before the nodes over
+// it were left off the surface, 4 hexes stayed inverted at this size (24 at 30k); the contract asks
+// an open surface for a valid mesh or a clear refusal.
+TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
+    const auto path = model("mannequin-devil.off");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = 8000;
+    auto result = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    EXPECT_TRUE(check(mesh).ok());
+    std::size_t inverted = 0;
+    for (Cell cell : mesh.cells()) inverted += !(hex_scaled_jacobian(mesh.cell_points(cell)) > 0);
+    EXPECT_EQ(inverted, 0u);
+    EXPECT_GT(result->report.hole_nodes, 0u);
+}
+
 }  // namespace
 }  // namespace hexsheet

@@ -375,6 +375,41 @@ TEST(SurfaceToHex, OpenSurfaceGivesAValidMeshWithANote) {
     EXPECT_TRUE(noted);
 }
 
+TEST(SurfaceToHex, AHoleWiderThanACellIsSpannedByAValidMesh) {
+    // A sphere without its cap above z = 0.6: a hole 1.6 across, about ten cells. Placed on its
+    // closest points, the nodes over the hole would fold onto the rim; they stay off the surface.
+    TriangleArrays s = cases::icosphere(4, 1.0);
+    std::erase_if(s.triangles, [&](const auto& t) {
+        return s.points[static_cast<std::size_t>(t[0])].z + s.points[static_cast<std::size_t>(t[1])].z + s.points[static_cast<std::size_t>(t[2])].z > 1.8;
+    });
+    SurfaceToHexOptions options;
+    options.target_hexes = 1500;
+    auto result = surface_to_hex(surface_of(std::move(s)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    test::expect_valid(mesh, "capless sphere");
+    EXPECT_EQ(judge(mesh).inverted, 0u);
+    EXPECT_GT(result->report.hole_nodes, 0u);
+    bool spanned = false, uncorrected = false;
+    for (const auto& n : result->report.notes) {
+        spanned = spanned || n.find("span holes") != std::string::npos;
+        uncorrected = uncorrected || n.find("volume is not corrected") != std::string::npos;
+    }
+    EXPECT_TRUE(spanned);
+    EXPECT_TRUE(uncorrected);
+    // The mesh spans the hole near the cap's plane (where the winding number is 1/2), its
+    // boundary not pulled onto the rim 0.8 from the axis, and stays below where the cap was.
+    bool across = false;
+    double top = -1.0;
+    for (Vertex v : mesh.vertices()) {
+        const Vec3 p = mesh.position(v);
+        top = std::max(top, p.z);
+        across = across || (mesh.is_boundary(v) && p.x * p.x + p.y * p.y < 0.04 && p.z > 0.5);
+    }
+    EXPECT_TRUE(across);
+    EXPECT_LT(top, 0.9);
+}
+
 TEST(SurfaceToHex, GridBandGivesTheMeshOfTheWholeGrid) {
     // The band leaves out cells that the cut would remove anyway: the result must be the same mesh,
     // node for node, as from the whole box (on a box mostly far from the surface, a torus, and an

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -14,12 +15,14 @@ namespace hexsheet_cli_test {
 namespace {
 
 // A UV sphere of radius r: poles plus rings, counter-clockwise seen from outside (or reversed);
-// the north pole at `pole` r (above 1: a spike); z scaled by `squash` (below 1: a lens).
-void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false, double pole = 1.0, double squash = 1.0) {
+// the north pole at `pole` r (above 1: a spike); z scaled by `squash` (below 1: a lens); without
+// the triangles of the `open_rings` rings around the north pole (above 0: a bowl).
+void write_sphere_off(const std::filesystem::path& path, double r, bool inside_out = false, double pole = 1.0, double squash = 1.0,
+                      int open_rings = 0) {
     const int rings = 24, segments = 48;
     std::ofstream off(path);
     const int points = 2 + (rings - 1) * segments;
-    const int triangles = 2 * segments * (rings - 1);
+    const int triangles = 2 * segments * (rings - 1) - (open_rings > 0 ? segments * (2 * open_rings - 1) : 0);
     off << "OFF\n" << points << " " << triangles << " 0\n";
     off << 0 << " " << 0 << " " << pole * r * squash << "\n";
     for (int i = 1; i < rings; ++i)
@@ -33,8 +36,9 @@ void write_sphere_off(const std::filesystem::path& path, double r, bool inside_o
         if (inside_out) std::swap(b, c);
         off << "3 " << a << " " << b << " " << c << "\n";
     };
-    for (int j = 0; j < segments; ++j) tri(0, ring(1, j), ring(1, j + 1));
-    for (int i = 1; i < rings - 1; ++i)
+    if (open_rings == 0)
+        for (int j = 0; j < segments; ++j) tri(0, ring(1, j), ring(1, j + 1));
+    for (int i = std::max(1, open_rings); i < rings - 1; ++i)
         for (int j = 0; j < segments; ++j) {
             tri(ring(i, j), ring(i + 1, j), ring(i + 1, j + 1));
             tri(ring(i, j), ring(i + 1, j + 1), ring(i, j + 1));
@@ -248,6 +252,26 @@ TEST(HexsheetMeshCli, FlipsAnInsideOutSurfaceWithANote) {
     EXPECT_TRUE(j["surface"]["flipped"].get<bool>());
     EXPECT_EQ(j["inverted"].get<int>(), 0);
     EXPECT_GT(j["mesh_volume"].get<double>(), 0.0);
+}
+
+TEST(HexsheetMeshCli, ABowlIsMeshedAcrossItsOpening) {
+    // A sphere open above 45 degrees from the pole: a hole about ten cells across. The mesh spans
+    // it, valid, says so, and does not correct its volume to the bowl's (undefined) one.
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "bowl.off", 1.0, false, 1.0, 1.0, 6);
+    CommandResult r = run("mesh " + (dir / "bowl.off").string() + " -o " + (dir / "bowl.vtu").string() + " --cells 1500 --json");
+    ASSERT_EQ(r.status, 0) << r.out;
+    auto j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << r.out;
+    EXPECT_FALSE(j["surface"]["closed"].get<bool>());
+    EXPECT_EQ(j["surface"]["holes"].get<int>(), 1);
+    EXPECT_EQ(j["inverted"].get<int>(), 0);
+    EXPECT_GT(j["hole_nodes"].get<int>(), 0);
+    EXPECT_EQ(j["volume_correction"]["scale"].get<double>(), 0.0);
+    const std::string notes = j["notes"].dump();
+    EXPECT_NE(notes.find("span holes"), std::string::npos) << notes;
+    EXPECT_NE(notes.find("volume is not corrected"), std::string::npos) << notes;
+    ASSERT_EQ(run("check " + (dir / "bowl.vtu").string()).status, 0);
 }
 
 TEST(HexsheetMeshCli, BadInputIsRefusedAndWritesNothing) {

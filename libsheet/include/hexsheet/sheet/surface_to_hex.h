@@ -172,6 +172,9 @@ struct SurfaceToHexReport {
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
+    /// Boundary nodes over holes of an open surface wider than a cell, left off the surface
+    /// (SurfaceHoles: their closest point is on a hole's rim, more than half a cell away).
+    std::size_t hole_nodes = 0;
     std::size_t placed_inverted = 0; ///< inverted hexes after placing the nodes, before optimising
     std::size_t hexes = 0;           ///< in the result
     std::size_t solid_hexes = 0;     ///< material 1
