@@ -61,6 +61,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"placed_inverted", r.placed_inverted},
         {"pinned_nodes", r.pinned_nodes},
         {"hole_nodes", r.hole_nodes},
+        {"reoriented_triangles", r.reoriented_triangles},
         {"solid_hexes", r.solid_hexes},
         {"inverted", r.quality.inverted},
         {"min_scaled_jacobian", json_number(r.quality.min_scaled_jacobian)},

@@ -563,6 +563,53 @@ void flip_orientation(std::vector<std::array<std::int32_t, 3>>& triangles) {
     for (auto& t : triangles) std::swap(t[1], t[2]);
 }
 
+std::size_t orient_consistently(std::span<const Vec3> points, std::vector<std::array<std::int32_t, 3>>& triangles) {
+    std::size_t coincident = 0;
+    const std::vector<std::int32_t> weld = detail::weld_map(points, coincident);
+    const auto n = static_cast<std::uint32_t>(triangles.size());
+    std::vector<EdgeSide> sides;
+    sides.reserve(3 * triangles.size());
+    for (std::uint32_t t = 0; t < n; ++t) {
+        Triangle w;
+        for (std::size_t i = 0; i < 3; ++i) w[i] = weld[static_cast<std::size_t>(triangles[t][i])];
+        if (!proper(w)) continue;
+        for (std::size_t i = 0; i < 3; ++i) sides.push_back({edge_key(w[i], w[(i + 1) % 3]), t, w[i] < w[(i + 1) % 3]});
+    }
+    std::sort(sides.begin(), sides.end(), [](const EdgeSide& a, const EdgeSide& b) { return a.key < b.key; });
+    ParityUnionFind orientation(n);
+    for (std::size_t begin = 0, end = 0; begin < sides.size(); begin = end) {
+        end = begin + 1;
+        while (end < sides.size() && sides[end].key == sides[begin].key) ++end;
+        if (end - begin != 2) continue;  // a boundary or non-manifold edge relates nothing
+        const EdgeSide& a = sides[begin];
+        const EdgeSide& b = sides[begin + 1];
+        orientation.unite(a.triangle, b.triangle, a.forward == b.forward ? 1 : 0);
+    }
+    // Per component (set), the triangles flipped relative to its root, and all of them.
+    std::vector<std::uint32_t> flipped_count(n, 0), count(n, 0);
+    std::vector<std::uint32_t> root(n);
+    std::vector<std::uint8_t> parity(n);
+    for (std::uint32_t t = 0; t < n; ++t) {
+        const auto [r, p] = orientation.find(t);
+        root[t] = r;
+        parity[t] = p;
+        ++count[r];
+        flipped_count[r] += p;
+    }
+    std::size_t reversed = 0;
+    for (std::uint32_t t = 0; t < n; ++t) {
+        const std::uint32_t r = root[t];
+        if (orientation.conflict(r)) continue;  // no orientation agrees everywhere: left as it is
+        // The orientation most of the component's triangles already have wins.
+        const bool majority_flipped = 2 * flipped_count[r] > count[r];
+        if ((parity[t] != 0) != majority_flipped) {
+            std::swap(triangles[t][1], triangles[t][2]);
+            ++reversed;
+        }
+    }
+    return reversed;
+}
+
 // ------------------------------------------------------------------------------------------------
 // Declared face counts
 

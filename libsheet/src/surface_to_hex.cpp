@@ -371,13 +371,32 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     if (input.triangles().empty()) return make_error(ErrorCode::invalid, "the surface has no triangles");
     report.diagnosis = diagnose_surface(input.points(), input.triangles(), SurfaceDiagnosisOptions{options.check_self_intersections});
     const SurfaceDiagnosis& diag = report.diagnosis;
-    std::optional<TriangleSurface> flipped;
+    std::optional<TriangleSurface> reoriented, flipped;
     const TriangleSurface* surface = &input;
     if (diag.degenerate_triangles == diag.triangles) return make_error(ErrorCode::invalid, "every triangle of the surface is degenerate (zero area)");
-    if (diag.signed_volume < 0) {
+    if (diag.inconsistent_edges > 0) {
+        // The winding number counts each triangle by its orientation: triangles reversed against
+        // their neighbours cancel theirs, and the inside comes out with holes (boeing.off at 30k
+        // hexes: 686 hexes left inverted). Reoriented, the surface is diagnosed again, so every
+        // count below is of the surface meshed.
         std::vector<std::array<std::int32_t, 3>> triangles(input.triangles().begin(), input.triangles().end());
+        const std::size_t reversed = orient_consistently(input.points(), triangles);
+        if (reversed > 0) {
+            const std::size_t inconsistent = diag.inconsistent_edges;
+            auto made = TriangleSurface::from_triangles(std::vector<Vec3>(input.points().begin(), input.points().end()), std::move(triangles));
+            if (!made) return made.error();
+            reoriented.emplace(std::move(*made));
+            surface = &*reoriented;
+            report.diagnosis = diagnose_surface(surface->points(), surface->triangles(), SurfaceDiagnosisOptions{options.check_self_intersections});
+            report.reoriented_triangles = reversed;
+            report.notes.push_back("the surface's triangles disagreed on their orientation on " + count_text(inconsistent) + " edges: " +
+                                   count_text(reversed) + " triangles were reversed to agree with the rest of their part");
+        }
+    }
+    if (diag.signed_volume < 0) {
+        std::vector<std::array<std::int32_t, 3>> triangles(surface->triangles().begin(), surface->triangles().end());
         flip_orientation(triangles);
-        auto made = TriangleSurface::from_triangles(std::vector<Vec3>(input.points().begin(), input.points().end()), std::move(triangles));
+        auto made = TriangleSurface::from_triangles(std::vector<Vec3>(surface->points().begin(), surface->points().end()), std::move(triangles));
         if (!made) return made.error();
         flipped.emplace(std::move(*made));
         surface = &*flipped;

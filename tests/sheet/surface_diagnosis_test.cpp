@@ -248,6 +248,65 @@ TEST(SurfaceDiagnosis, MoebiusStripIsNotOrientable) {
     EXPECT_TRUE(contains(d.findings(), "one-sided")) << joined(d.findings());
 }
 
+TEST(OrientConsistently, ReversesTheTrianglesThatDisagreeWithTheirPart) {
+    Soup s = cube();
+    std::swap(s.triangles[5][1], s.triangles[5][2]);
+    std::swap(s.triangles[8][1], s.triangles[8][2]);
+    EXPECT_EQ(orient_consistently(s.points, s.triangles), 2u);
+    EXPECT_EQ(s.triangles, cube().triangles);
+    const SurfaceDiagnosis d = s.diagnose();
+    EXPECT_EQ(d.inconsistent_edges, 0u);
+    EXPECT_NEAR(d.signed_volume, 1.0, 1e-14);
+    EXPECT_EQ(orient_consistently(s.points, s.triangles), 0u);  // consistent already
+}
+
+TEST(OrientConsistently, TheMajorityWinsPerComponentAndFacingIsLeftAlone) {
+    // Two cubes: one with 8 of its 12 triangles reversed (it comes out inside out, as most of it
+    // was), one consistent but inside out (a cavity's shell, say: left so).
+    Soup a = cube();
+    for (std::size_t t = 0; t < 8; ++t) std::swap(a.triangles[t][1], a.triangles[t][2]);
+    Soup b = cube({3, 0, 0});
+    flip_orientation(b.triangles);
+    Soup both = a;
+    both.add(b);
+    EXPECT_EQ(orient_consistently(both.points, both.triangles), 4u);
+    Soup expected = cube();
+    flip_orientation(expected.triangles);
+    expected.add(b);
+    EXPECT_EQ(both.triangles, expected.triangles);
+}
+
+TEST(OrientConsistently, WeldsCoincidentVerticesAndLeavesAMoebiusStrip) {
+    // An unwelded cube (each triangle its own corners) with one triangle reversed.
+    const Soup c = cube();
+    Soup s;
+    for (const auto& t : c.triangles) {
+        const auto base = static_cast<std::int32_t>(s.points.size());
+        for (std::int32_t v : t) s.points.push_back(c.points[static_cast<std::size_t>(v)]);
+        s.triangles.push_back({base, base + 1, base + 2});
+    }
+    std::swap(s.triangles[3][1], s.triangles[3][2]);
+    EXPECT_EQ(orient_consistently(s.points, s.triangles), 1u);
+    EXPECT_EQ(s.diagnose().inconsistent_edges, 0u);
+
+    const int n = 8;
+    Soup m;
+    for (int i = 0; i < n; ++i) {
+        const double u = 2 * std::numbers::pi * i / n;
+        for (double w : {-0.3, 0.3})
+            m.points.push_back({(1 + w * std::cos(u / 2)) * std::cos(u), (1 + w * std::cos(u / 2)) * std::sin(u), w * std::sin(u / 2)});
+    }
+    for (int i = 0; i < n; ++i) {
+        const std::int32_t a = 2 * i, b = 2 * i + 1;
+        const std::int32_t cc = i + 1 < n ? 2 * (i + 1) : 1, e = i + 1 < n ? 2 * (i + 1) + 1 : 0;
+        m.triangles.push_back({a, cc, e});
+        m.triangles.push_back({a, e, b});
+    }
+    const auto before = m.triangles;
+    EXPECT_EQ(orient_consistently(m.points, m.triangles), 0u);
+    EXPECT_EQ(m.triangles, before);
+}
+
 TEST(SurfaceDiagnosis, InsideOutCubeHasNegativeVolume) {
     Soup s = cube();
     flip_orientation(s.triangles);

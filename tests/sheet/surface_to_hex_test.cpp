@@ -375,6 +375,32 @@ TEST(SurfaceToHex, OpenSurfaceGivesAValidMeshWithANote) {
     EXPECT_TRUE(noted);
 }
 
+TEST(SurfaceToHex, TrianglesReversedAgainstTheirNeighboursAreReorientedFirst) {
+    // A sphere with the triangles of one side (x > 0.3) reversed: their winding numbers cancel
+    // the rest's, and classified as it is the inside there would be empty.
+    TriangleArrays s = cases::icosphere(4, 1.0);
+    std::size_t reversed = 0;
+    for (auto& t : s.triangles)
+        if (s.points[static_cast<std::size_t>(t[0])].x + s.points[static_cast<std::size_t>(t[1])].x + s.points[static_cast<std::size_t>(t[2])].x > 0.9) {
+            std::swap(t[1], t[2]);
+            ++reversed;
+        }
+    ASSERT_GT(reversed, 100u);
+    SurfaceToHexOptions options;
+    options.target_hexes = 1500;
+    auto result = surface_to_hex(surface_of(std::move(s)), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_EQ(result->report.reoriented_triangles, reversed);
+    EXPECT_EQ(result->report.diagnosis.inconsistent_edges, 0u);  // the diagnosis of the surface meshed
+    test::expect_valid(result->mesh, "reoriented sphere");
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_NEAR(hex_mesh_volume(result->mesh), 4.0 / 3.0 * std::numbers::pi, 0.01 * 4.0 / 3.0 * std::numbers::pi);
+    bool noted = false;
+    for (const auto& n : result->report.notes) noted = noted || n.find("reversed to agree") != std::string::npos;
+    EXPECT_TRUE(noted);
+}
+
 TEST(SurfaceToHex, AHoleWiderThanACellIsSpannedByAValidMesh) {
     // A sphere without its cap above z = 0.6: a hole 1.6 across, about ten cells. Placed on its
     // closest points, the nodes over the hole would fold onto the rim; they stay off the surface.

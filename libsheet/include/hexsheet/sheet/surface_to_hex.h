@@ -172,6 +172,9 @@ struct SurfaceToHexReport {
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
+    /// Triangles reversed to agree with their neighbours (orient_consistently) before meshing; the
+    /// diagnosis is then of the reoriented surface.
+    std::size_t reoriented_triangles = 0;
     /// Boundary nodes over holes of an open surface wider than a cell, left off the surface
     /// (SurfaceHoles: their closest point is on a hole's rim, more than half a cell away).
     std::size_t hole_nodes = 0;
