@@ -329,9 +329,15 @@ void register_mesh(CLI::App& app) {
         }
         if (options->json) print_json(report_json(r, options->input, options->output));
         else print_summary(r, options->input, options->output);
-        if (r.quality.inverted > 0)
+        if (r.quality.inverted > 0) {
+            // Most such failures come from a surface that is not sound: say which way it is not.
+            std::string surface_state;
+            for (const std::string& f : r.diagnosis.findings())
+                if (f.rfind("not ready to mesh: ", 0) == 0)
+                    surface_state = "; " + options->input + " is not ready to mesh (" + f.substr(19) + "): repaired first, it may give a valid mesh";
             throw Failure{exit_failed, std::to_string(r.quality.inverted) + " hex(es) are inverted in " + options->output +
-                                           " (written: the least tangled state found)"};
+                                           " (written: the least tangled state found)" + surface_state};
+        }
     });
 }
 
