@@ -17,6 +17,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <sstream>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -141,6 +143,31 @@ Result<TriangleSurface> TriangleSurface::from_triangles(std::vector<Vec3> points
     return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
 }
 
+namespace {
+
+// The file's lines except those blank or starting with '#' (after spaces), when its first such
+// line is an ASCII OFF header; nullopt for a binary OFF or a file that cannot be read.
+std::optional<std::string> ascii_off_without_comments(const std::string& path) {
+    std::ifstream file(path, std::ios::binary);
+    if (!file) return std::nullopt;
+    std::string out, line;
+    bool header = true;
+    while (std::getline(file, line)) {
+        const std::size_t first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#') continue;
+        if (header) {
+            if (line.find("OFF") == std::string::npos || line.find("BINARY") != std::string::npos) return std::nullopt;
+            header = false;
+        }
+        out += line;
+        out += '\n';
+    }
+    if (header) return std::nullopt;
+    return out;
+}
+
+}  // namespace
+
 Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     std::string extension = std::filesystem::path(path).extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -152,8 +179,18 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     // unreadable file apart from one whose content OpenMesh rejects.
     if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
     OpenMeshTriangles mesh;
-    if (!OpenMesh::IO::read_mesh(mesh, path))
-        return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));
+    bool read = OpenMesh::IO::read_mesh(mesh, path);
+    if (!read && extension == ".off") {
+        // OpenMesh 9 wants the OFF header on the first line; CGAL's tools write a block of comment
+        // lines before it (sphere966.off, the *-shuffled.off files of libcgal-demo). An ASCII OFF
+        // without its comment and blank lines is read again.
+        if (auto text = ascii_off_without_comments(path)) {
+            std::istringstream in(*text);
+            OpenMesh::IO::Options options;
+            read = OpenMesh::IO::read_mesh(mesh, in, ".off", options);
+        }
+    }
+    if (!read) return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));
 
     // TriMesh has split polygons into triangle fans while reading.
     std::vector<Vec3> points;

@@ -389,8 +389,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             surface = &*reoriented;
             report.diagnosis = diagnose_surface(surface->points(), surface->triangles(), SurfaceDiagnosisOptions{options.check_self_intersections});
             report.reoriented_triangles = reversed;
-            report.notes.push_back("the surface's triangles disagreed on their orientation on " + count_text(inconsistent) + " edges: " +
-                                   count_text(reversed) + " triangles were reversed to agree with the rest of their part");
+            report.notes.push_back("the surface's triangles disagreed on their orientation on " + count_text(inconsistent) + " edge(s): " +
+                                   count_text(reversed) + " triangle(s) were reversed to agree with the rest of their part");
         }
     }
     if (diag.signed_volume < 0) {

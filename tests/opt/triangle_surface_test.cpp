@@ -171,6 +171,23 @@ TEST(TriangleSurface, ReadOffSplitsTheQuad) {
     expect_vec_near(c.normal, {0, 0, 1});
 }
 
+TEST(TriangleSurface, ReadOffAfterCommentLines) {
+    // As CGAL's tools write OFF: a block of comments before the header, and more among the lists.
+    const auto path = temp_path("commented.off");
+    write_file(path, "# Output of a CGAL tool\n#CBP\n# ENDCBP\n\nOFF\n4 2 0\n\n# 4 vertices\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n"
+                     "# 2 facets\n3 0 1 2\n3 0 2 3\n");
+    auto s = TriangleSurface::read(path.string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s.value().triangles().size(), 2u);
+    EXPECT_NEAR(s.value().area(), 1.0, 1e-12);
+    // Comments before a header that is not OFF still fail, naming the file.
+    const auto bad = temp_path("commented_bad.off");
+    write_file(bad, "# nothing here\nPLY\n1 0 0\n");
+    auto b = TriangleSurface::read(bad.string());
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.error().message.find(bad.string()), std::string::npos) << b.error().message;
+}
+
 TEST(TriangleSurface, ReadObjTetrahedron) {
     const auto path = temp_path("tet.OBJ");  // the extension is matched without case
     write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
