@@ -119,7 +119,7 @@ void group_transition_templates(const HexMesh& mesh, const std::vector<std::int3
 // ears, armadillo's fingers).
 // Where the surface has a hole wider than a cell, the winding number closes it away from any
 // triangle, and a node on that closure projected onto the surface folds its hexes over the
-// rim (lion.off at 30k hexes: 2,868 inverted as placed, 40 after the optimiser). A node over
+// rim (lion.off at 30k hexes: 2,941 inverted after the placement's smoothing, 40 after the optimiser). A node over
 // such a hole stays where the grid put it, and its copy where the pillow did: one whose closest
 // point is on the rim of a hole wider than a cell, more than half a cell away, or one farther
 // than a cell from the surface (where there is surface, the grid's staircase keeps within a

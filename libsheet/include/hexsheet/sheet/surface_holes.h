@@ -4,9 +4,9 @@
 //
 // The surface -> hex pipeline needs it where a hole is wider than a cell: the generalised winding
 // number closes the hole (the mesh spans it), but there is no surface there to place the mesh's
-// boundary nodes on, and projected onto the rim they fold the hexes over the hole (lion.off at 30k
-// hexes: 2,941 inverted as placed, 40 left after the optimiser). `SurfaceHoles::hole_at` tells the
-// placement which nodes' closest points lie on a rim.
+// boundary nodes on, and projected onto the rim they fold the hexes over the hole (lion.off at
+// 30k hexes: 2,941 inverted after the placement's smoothing, 40 left after the optimiser).
+// `SurfaceHoles::hole_at` tells the placement which nodes' closest points lie on a rim.
 #pragma once
 
 #include <array>

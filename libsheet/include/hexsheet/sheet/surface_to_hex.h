@@ -175,8 +175,9 @@ struct SurfaceToHexReport {
     /// Triangles reversed to agree with their neighbours (orient_consistently) before meshing; the
     /// diagnosis is then of the reoriented surface.
     std::size_t reoriented_triangles = 0;
-    /// Boundary nodes over holes of an open surface wider than a cell, left off the surface
-    /// (SurfaceHoles: their closest point is on a hole's rim, more than half a cell away).
+    /// Boundary nodes over holes of an open surface wider than a cell, left where the grid put
+    /// them and free (their closest point is on such a hole's rim, more than half a cell away, or
+    /// more than a cell away anywhere; SurfaceHoles); the volume is then not corrected.
     std::size_t hole_nodes = 0;
     std::size_t placed_inverted = 0; ///< inverted hexes after placing the nodes, before optimising
     std::size_t hexes = 0;           ///< in the result
