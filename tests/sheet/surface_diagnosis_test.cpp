@@ -222,9 +222,8 @@ TEST(SurfaceDiagnosis, CubeWithOneTriangleFlippedIsInconsistentButOrientable) {
     EXPECT_TRUE(contains(findings, "reorienting triangles would make it consistent")) << joined(findings);
 }
 
-TEST(SurfaceDiagnosis, MoebiusStripIsNotOrientable) {
-    // A strip of 8 quads whose ends are glued with a half twist.
-    const int n = 8;
+// A strip of n quads whose ends are glued with a half twist.
+Soup moebius_strip(int n) {
     Soup s;
     for (int i = 0; i < n; ++i) {
         const double u = 2 * std::numbers::pi * i / n;
@@ -238,6 +237,12 @@ TEST(SurfaceDiagnosis, MoebiusStripIsNotOrientable) {
         s.triangles.push_back({a, c, e});
         s.triangles.push_back({a, e, b});
     }
+    return s;
+}
+
+TEST(SurfaceDiagnosis, MoebiusStripIsNotOrientable) {
+    const int n = 8;
+    const Soup s = moebius_strip(n);
     const SurfaceDiagnosis d = s.diagnose();
     EXPECT_EQ(d.components, 1u);
     EXPECT_EQ(d.non_orientable_components, 1u);
@@ -289,19 +294,7 @@ TEST(OrientConsistently, WeldsCoincidentVerticesAndLeavesAMoebiusStrip) {
     EXPECT_EQ(orient_consistently(s.points, s.triangles), 1u);
     EXPECT_EQ(s.diagnose().inconsistent_edges, 0u);
 
-    const int n = 8;
-    Soup m;
-    for (int i = 0; i < n; ++i) {
-        const double u = 2 * std::numbers::pi * i / n;
-        for (double w : {-0.3, 0.3})
-            m.points.push_back({(1 + w * std::cos(u / 2)) * std::cos(u), (1 + w * std::cos(u / 2)) * std::sin(u), w * std::sin(u / 2)});
-    }
-    for (int i = 0; i < n; ++i) {
-        const std::int32_t a = 2 * i, b = 2 * i + 1;
-        const std::int32_t cc = i + 1 < n ? 2 * (i + 1) : 1, e = i + 1 < n ? 2 * (i + 1) + 1 : 0;
-        m.triangles.push_back({a, cc, e});
-        m.triangles.push_back({a, e, b});
-    }
+    Soup m = moebius_strip(8);
     const auto before = m.triangles;
     EXPECT_EQ(orient_consistently(m.points, m.triangles), 0u);
     EXPECT_EQ(m.triangles, before);
