@@ -330,7 +330,7 @@ void register_mesh(CLI::App& app) {
         if (options->json) print_json(report_json(r, options->input, options->output));
         else print_summary(r, options->input, options->output);
         if (r.quality.inverted > 0) {
-            // Most such failures come from a surface that is not sound: say which way it is not.
+            // Where the surface is not sound (open, self-intersecting, ...), say which way it is not.
             std::string surface_state;
             for (const std::string& f : r.diagnosis.findings())
                 if (f.rfind("not ready to mesh: ", 0) == 0)

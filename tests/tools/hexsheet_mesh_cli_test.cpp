@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
@@ -272,6 +273,21 @@ TEST(HexsheetMeshCli, ABowlIsMeshedAcrossItsOpening) {
     EXPECT_NE(notes.find("span holes"), std::string::npos) << notes;
     EXPECT_NE(notes.find("volume is not corrected"), std::string::npos) << notes;
     ASSERT_EQ(run("check " + (dir / "bowl.vtu").string()).status, 0);
+}
+
+TEST(HexsheetMeshCli, AMeshLeftInvertedNamesWhatIsWrongWithTheSurface) {
+    // libcgal-demo's negative.off: six triangles of an open fan. Its winding number makes a thin
+    // lens the hexes cannot fill; the error says the surface is open.
+    const char* dir = std::getenv("HEXSHEET_DATA_DIR");
+    const char* home = std::getenv("HOME");
+    const std::filesystem::path base = dir ? dir : (home ? std::filesystem::path(home) / ".cache/hexsheet/data" : std::filesystem::path());
+    const auto path = base / "data" / "meshes" / "negative.off";
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    const auto out = temp_dir() / "negative.vtu";
+    CommandResult r = run_stderr("mesh " + path.string() + " -o " + out.string() + " --cells 3000");
+    ASSERT_EQ(r.status, 1) << r.out;
+    EXPECT_NE(r.out.find("are inverted"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("is not ready to mesh (open)"), std::string::npos) << r.out;
 }
 
 TEST(HexsheetMeshCli, BadInputIsRefusedAndWritesNothing) {
