@@ -148,9 +148,9 @@ SurfaceDiagnosis diagnose_surface(std::span<const Vec3> points, std::span<const 
 /// Reverses every triangle (for an inside-out surface): (a, b, c) becomes (a, c, b).
 void flip_orientation(std::vector<std::array<std::int32_t, 3>>& triangles);
 
-/// Makes the triangles of each connected component agree on their orientation across every edge
-/// two triangles share (vertices welded by position): the triangles that disagree with the
-/// orientation most of their component has are reversed. A component no orientation makes
+/// Makes the triangles agree on their orientation across every edge exactly two triangles share
+/// (vertices welded by position): in each part connected through such edges, the triangles that
+/// disagree with the orientation most of the part has are reversed. A part no orientation makes
 /// consistent (a Moebius strip) is left as it is. Whether a component faces out is not decided
 /// here (a cavity's shell faces in). Returns how many triangles were reversed.
 std::size_t orient_consistently(std::span<const Vec3> points, std::vector<std::array<std::int32_t, 3>>& triangles);
