@@ -122,20 +122,9 @@ Triangle sorted(Triangle t) {
     return t;
 }
 
-// One side of an edge: triangle t runs along the edge min -> max when `forward`.
-struct EdgeSide {
-    std::uint64_t key;  // (min << 32) | max of the welded vertex indices
-    std::uint32_t triangle;
-    bool forward;
-};
-
-std::uint64_t edge_key(std::int32_t a, std::int32_t b) {
-    const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
-    return (std::uint64_t{lo} << 32) | hi;
-}
-std::array<std::int32_t, 2> edge_vertices(std::uint64_t key) {
-    return {static_cast<std::int32_t>(key >> 32), static_cast<std::int32_t>(key & 0xffffffffu)};
-}
+using detail::edge_key;
+using detail::edge_vertices;
+using detail::EdgeSide;
 
 std::size_t corner_of(const std::vector<Triangle>& welded, std::uint32_t t, std::int32_t v) {
     const Triangle& tri = welded[t];
@@ -361,18 +350,7 @@ SurfaceDiagnosis diagnose_surface(std::span<const Vec3> points, std::span<const 
     }
 
     // Topology, on the triangles with three distinct (welded) vertices.
-    std::vector<EdgeSide> sides;
-    sides.reserve(3 * n_triangles);
-    for (std::uint32_t t = 0; t < n_triangles; ++t) {
-        const Triangle& tri = welded[t];
-        if (!proper(tri)) continue;
-        for (std::size_t i = 0; i < 3; ++i) {
-            const std::int32_t from = tri[i], to = tri[(i + 1) % 3];
-            sides.push_back({edge_key(from, to), t, from < to});
-        }
-    }
-    std::sort(sides.begin(), sides.end(),
-              [](const EdgeSide& a, const EdgeSide& b) { return a.key != b.key ? a.key < b.key : a.triangle < b.triangle; });
+    const std::vector<EdgeSide> sides = detail::edge_sides(welded);
 
     UnionFind triangle_components(n_triangles);
     UnionFind corner_fans(3 * n_triangles);
@@ -567,15 +545,10 @@ std::size_t orient_consistently(std::span<const Vec3> points, std::vector<std::a
     std::size_t coincident = 0;
     const std::vector<std::int32_t> weld = detail::weld_map(points, coincident);
     const auto n = static_cast<std::uint32_t>(triangles.size());
-    std::vector<EdgeSide> sides;
-    sides.reserve(3 * triangles.size());
-    for (std::uint32_t t = 0; t < n; ++t) {
-        Triangle w;
-        for (std::size_t i = 0; i < 3; ++i) w[i] = weld[static_cast<std::size_t>(triangles[t][i])];
-        if (!proper(w)) continue;
-        for (std::size_t i = 0; i < 3; ++i) sides.push_back({edge_key(w[i], w[(i + 1) % 3]), t, w[i] < w[(i + 1) % 3]});
-    }
-    std::sort(sides.begin(), sides.end(), [](const EdgeSide& a, const EdgeSide& b) { return a.key < b.key; });
+    std::vector<Triangle> welded(triangles.begin(), triangles.end());
+    for (Triangle& t : welded)
+        for (std::int32_t& v : t) v = weld[static_cast<std::size_t>(v)];
+    const std::vector<EdgeSide> sides = detail::edge_sides(welded);
     ParityUnionFind orientation(n);
     for (std::size_t begin = 0, end = 0; begin < sides.size(); begin = end) {
         end = begin + 1;

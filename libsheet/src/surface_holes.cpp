@@ -35,38 +35,25 @@ double SurfaceHole::width() const { return hexsheet::length(box_max - box_min); 
 SurfaceHoles find_surface_holes(std::span<const Vec3> points, std::span<const Triangle> triangles) {
     std::size_t coincident = 0;
     const std::vector<std::int32_t> weld = detail::weld_map(points, coincident);
-    auto welded = [&](std::int32_t v) { return weld[static_cast<std::size_t>(v)]; };
-
-    // Every triangle edge by its welded ends; an edge seen once is a boundary edge.
-    struct Side {
-        std::uint64_t key;
-        std::uint32_t triangle;
-        std::uint8_t edge;
-    };
-    std::vector<Side> sides;
-    sides.reserve(3 * triangles.size());
-    for (std::uint32_t t = 0; t < triangles.size(); ++t)
-        for (std::uint8_t i = 0; i < 3; ++i) {
-            const std::int32_t a = welded(triangles[t][i]), b = welded(triangles[t][(i + 1) % 3]);
-            if (a == b) continue;
-            const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
-            sides.push_back({(std::uint64_t{lo} << 32) | hi, t, i});
-        }
-    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) { return x.key < y.key; });
+    std::vector<Triangle> welded(triangles.begin(), triangles.end());
+    for (Triangle& t : welded)
+        for (std::int32_t& v : t) v = weld[static_cast<std::size_t>(v)];
+    // An edge with one side is a boundary edge.
+    const std::vector<detail::EdgeSide> sides = detail::edge_sides(welded);
 
     SurfaceHoles out;
     out.edge_hole.assign(triangles.size(), {-1, -1, -1});
     out.corner_hole.assign(triangles.size(), {-1, -1, -1});
     std::vector<std::uint32_t> parent(points.size());
     std::iota(parent.begin(), parent.end(), std::uint32_t{0});
-    std::vector<const Side*> boundary;
+    std::vector<const detail::EdgeSide*> boundary;
     for (std::size_t begin = 0, end = 0; begin < sides.size(); begin = end) {
         end = begin + 1;
         while (end < sides.size() && sides[end].key == sides[begin].key) ++end;
         if (end - begin != 1) continue;
         boundary.push_back(&sides[begin]);
-        const auto a = static_cast<std::uint32_t>(sides[begin].key >> 32), b = static_cast<std::uint32_t>(sides[begin].key & 0xffffffffu);
-        const std::uint32_t ra = find_root(parent, a), rb = find_root(parent, b);
+        const auto [a, b] = detail::edge_vertices(sides[begin].key);
+        const std::uint32_t ra = find_root(parent, static_cast<std::uint32_t>(a)), rb = find_root(parent, static_cast<std::uint32_t>(b));
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     }
     if (boundary.empty()) return out;
@@ -74,8 +61,9 @@ SurfaceHoles find_surface_holes(std::span<const Vec3> points, std::span<const Tr
     constexpr double inf = std::numeric_limits<double>::infinity();
     std::vector<std::int32_t> hole_of_root(points.size(), -1);
     std::vector<std::int32_t> hole_of_vertex(points.size(), -1);
-    for (const Side* s : boundary) {
-        const auto a = static_cast<std::uint32_t>(s->key >> 32), b = static_cast<std::uint32_t>(s->key & 0xffffffffu);
+    for (const detail::EdgeSide* s : boundary) {
+        const auto [ea, eb] = detail::edge_vertices(s->key);
+        const auto a = static_cast<std::uint32_t>(ea), b = static_cast<std::uint32_t>(eb);
         const std::uint32_t root = find_root(parent, a);
         std::int32_t& h = hole_of_root[root];
         if (h < 0) {
@@ -95,7 +83,7 @@ SurfaceHoles find_surface_holes(std::span<const Vec3> points, std::span<const Tr
         out.edge_hole[s->triangle][s->edge] = h;
     }
     for (std::size_t t = 0; t < triangles.size(); ++t)
-        for (int i = 0; i < 3; ++i) out.corner_hole[t][static_cast<std::size_t>(i)] = hole_of_vertex[static_cast<std::size_t>(welded(triangles[t][static_cast<std::size_t>(i)]))];
+        for (int i = 0; i < 3; ++i) out.corner_hole[t][static_cast<std::size_t>(i)] = hole_of_vertex[static_cast<std::size_t>(welded[t][static_cast<std::size_t>(i)])];
     return out;
 }
 
