@@ -1,5 +1,7 @@
 #include "hexsheet/opt/triangle_surface.h"
 
+#include "surface_file_header.h"
+
 // OpenMesh: the IO header before the mesh type, so that the readers are registered with it.
 // clang-format off
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -20,6 +22,7 @@
 #include <optional>
 #include <sstream>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <utility>
 
@@ -178,8 +181,14 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     // OpenMesh only reports a bool; opening the file ourselves first tells a missing or
     // unreadable file apart from one whose content OpenMesh rejects.
     if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
+    if (auto message = opt_detail::implausible_declared_counts(path, extension)) return make_error(ErrorCode::parse, *message);
     OpenMeshTriangles mesh;
-    bool read = OpenMesh::IO::read_mesh(mesh, path);
+    bool read = false;
+    try {
+        read = OpenMesh::IO::read_mesh(mesh, path);
+    } catch (const std::bad_alloc&) {
+        return make_error(ErrorCode::io, path + ": not enough memory to read the file");
+    }
     if (!read && extension == ".off") {
         // OpenMesh 9 wants the OFF header on the first line; CGAL's tools write a block of comment
         // lines before it (sphere966.off, the *-shuffled.off files of libcgal-demo). An ASCII OFF
@@ -187,7 +196,11 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
         if (auto text = ascii_off_without_comments(path)) {
             std::istringstream in(*text);
             OpenMesh::IO::Options options;
-            read = OpenMesh::IO::read_mesh(mesh, in, ".off", options);
+            try {
+                read = OpenMesh::IO::read_mesh(mesh, in, ".off", options);
+            } catch (const std::bad_alloc&) {
+                return make_error(ErrorCode::io, path + ": not enough memory to read the file");
+            }
         }
     }
     if (!read) return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));

@@ -228,6 +228,41 @@ TEST(TriangleSurface, ReadFileWithoutFaces) {
     EXPECT_NE(s.error().message.find("no triangles"), std::string::npos) << s.error().message;
 }
 
+TEST(TriangleSurface, ReadRefusesCountsTheFileCannotHoldNamingTheLine) {
+    // A header declaring 10^9 vertices made OpenMesh reserve them: "std::bad_alloc", no file named.
+    const std::string tail = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const auto off = temp_path("huge.off");
+    write_file(off, "OFF\n# counts\n1000000000 1 0\n" + tail);
+    auto a = TriangleSurface::read(off.string());
+    ASSERT_FALSE(a.ok());
+    EXPECT_EQ(a.error().code, ErrorCode::parse);
+    EXPECT_NE(a.error().message.find(off.string() + ": line 3 declares 1000000000 vertices"), std::string::npos) << a.error().message;
+    // The counts on the header's own line, and too many faces rather than vertices.
+    const auto same_line = temp_path("huge_faces.off");
+    write_file(same_line, "OFF 3 4000000000 0\n" + tail);
+    auto b = TriangleSurface::read(same_line.string());
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.error().message.find("line 1 declares 3 vertices and 4000000000 faces"), std::string::npos) << b.error().message;
+    const auto ply = temp_path("huge.ply");
+    write_file(ply, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 999999999999\nproperty list uchar int vertex_indices\nend_header\n" + tail);
+    auto c = TriangleSurface::read(ply.string());
+    ASSERT_FALSE(c.ok());
+    EXPECT_NE(c.error().message.find(ply.string() + ": line 3 declares"), std::string::npos) << c.error().message;
+    // Counts the file can hold are read as before: exactly one triangle's worth, no final newline.
+    const auto exact = temp_path("exact.off");
+    write_file(exact, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
+    auto d = TriangleSurface::read(exact.string());
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    EXPECT_EQ(d.value().triangles().size(), 1u);
+    const auto exact_ply = temp_path("exact.ply");
+    write_file(exact_ply, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                          "element face 1\nproperty list uchar int vertex_indices\nend_header\n" + tail);
+    auto e = TriangleSurface::read(exact_ply.string());
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    EXPECT_EQ(e.value().triangles().size(), 1u);
+}
+
 TEST(TriangleSurface, FromBoundaryOfOneHex) {
     const HexMesh mesh = make_grid(1, 1, 1);
     const TriangleSurface s = TriangleSurface::from_boundary(mesh);
