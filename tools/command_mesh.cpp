@@ -130,7 +130,8 @@ void register_mesh(CLI::App& app) {
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin, refine_missed = defaults.refine_missed,
                refine_budget = defaults.refine_budget,
                staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
-        bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size;
+        bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size,
+             no_own_size_retry = !defaults.retry_in_own_size;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
             polish = defaults.optimizer.polish_iterations;
@@ -237,6 +238,9 @@ void register_mesh(CLI::App& app) {
                       "Judge each hex in its own size (its mean edge length) while untangling and optimising, so hexes much smaller "
                       "than the mean are not collapsed by the untangling's regularisation (always on where --refine-thin refines the "
                       "grid)");
+    command->add_flag("--no-own-size-retry", options->no_own_size_retry,
+                      "When the optimisation leaves hexes inverted, do not optimise again from the placed nodes with each hex judged "
+                      "in its own size (by default that second run is made, and kept if it leaves fewer inverted)");
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
     command->add_flag("--hold-surface-nodes", options->hold_surface,
@@ -271,6 +275,7 @@ void register_mesh(CLI::App& app) {
         so.optimizer.time_limit_seconds = options->time_limit;
         so.optimizer.progress = !global_options().quiet;
         so.optimizer.own_size = options->own_size;
+        so.retry_in_own_size = !options->no_own_size_retry;
         so.check_self_intersections = !options->no_self_intersection;
         so.correct_volume = !options->no_volume_correction;
         so.tether = options->tether;

@@ -632,236 +632,280 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
     // --- optimize ---
     if (options.optimize) {
         detail::StageClock clock_optimize("optimize");
-        ConstraintOptions constraint_options;
-        constraint_options.boundary = BoundaryMode::surface;
-        constraint_options.surface = surface;
-        constraint_options.feature_angle_degrees = options.feature_angle_degrees;
-        constraint_options.fixed_property.clear();  // as in the place stage: the pipeline decides what is held
-        if (options.keep == KeepSides::both)
-            for (Vertex v : mesh.vertices())
-                if (mesh.is_boundary(v)) constraint_options.fixed.push_back(v);
-        auto constraints = make_constraints(mesh, constraint_options);
-        if (!constraints) return constraints.error();
-        if (options.keep == KeepSides::both)
-            for (Vertex v : interface_nodes) constraints->set_role(v, VertexRole::surface);
-        for (Vertex v : pinned) constraints->set_role(v, VertexRole::fixed);
-        // Over a hole there is no surface to slide on: those nodes move freely.
-        for (Vertex v : over_holes) constraints->set_role(v, VertexRole::free);
-        std::vector<std::uint8_t> held(mesh.vertex_slots(), 0);
-        if (!options.slide)
-            for (Vertex v : interface_nodes)
-                if (constraints->role(v) == VertexRole::surface) {
-                    constraints->set_role(v, VertexRole::fixed);
-                    held[static_cast<std::size_t>(v.idx())] = 1;
-                }
-        if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether, options.tether_free_radius);
-        if (options.cover > 0.0) {
-            const HexSetBoundary quads = hex_set_boundary(mesh, cells_where_material(mesh, 1));
-            std::vector<std::array<Vertex, 4>> faces;
-            faces.reserve(quads.quads.size());
-            for (HalfFace h : quads.quads) faces.push_back(mesh.halfface_vertices(h));
-            constraints->cover_surface(mesh, std::move(faces), options.cover, options.cover_tolerance,
-                                       options.cover_reach > 0.0 ? options.cover_reach : std::numeric_limits<double>::infinity());
-        }
-        OptimizeOptions optimizer = options.optimizer;
-        // A fresh placement untangles in a few rounds or not at all with the nodes on the surface
-        // (where a thin part puts both sides within a cell): the release below handles the rest.
-        optimizer.max_untangle_rounds = std::min(optimizer.max_untangle_rounds, options.max_untangle_rounds);
-        optimizer.threads = options.threads;
-        optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
-        // On a refined grid the hexes differ in size by design (a third of a cell, and less in the
-        // sheets over them): each is judged in its own size, or the untangling's regularisation,
-        // set in the mean edge length, lets clusters of small hexes collapse (docs/benchmarks.md).
-        optimizer.own_size = optimizer.own_size || report.refined_cells > 0 || report.transition_cells > 0;
-        // Untangling works through the mean-ratio barrier whatever the shape objective: with the
-        // condition number as the barrier bunny00's 80 placed inverted hexes stayed inverted.
-        std::optional<OptimizeSummary> untangled;
-        if (optimizer.objective != ShapeObjective::mean_ratio && report.placed_inverted > 0) {
-            OptimizeOptions first = optimizer;
-            first.objective = ShapeObjective::mean_ratio;
-            auto run = untangle(mesh, *constraints, first);
-            if (!run) return run.error();
-            untangled = std::move(*run);
-        }
-        auto summary = optimize(mesh, *constraints, optimizer);
-        if (!summary) return summary.error();
-        if (untangled) {
-            summary->before = untangled->before;
-            summary->iterations += untangled->iterations;
-            summary->untangle_rounds += untangled->untangle_rounds;
-            summary->untangle_seconds += untangled->total_seconds;
-            summary->total_seconds += untangled->total_seconds;
-        }
-        // Where hexes stay inverted, the surface constraint is what holds them (a node pinned to a
-        // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
-        // them off the surface, one more ring of hexes each time, and untangle that region again.
-        OptimizeSummary total = *summary;
-        // One time limit for all the runs below: each gets what is left of it.
-        const double limit = optimizer.time_limit_seconds;
-        auto remaining = [&]() { return limit > 0 ? std::max(limit - total.total_seconds, 1e-3) : 0.0; };
-        auto add = [&total](const OptimizeSummary& next) {
-            total.after = next.after;
-            total.still_inverted = next.still_inverted;
-            total.iterations += next.iterations;
-            total.untangle_rounds += next.untangle_rounds;
-            total.total_seconds += next.total_seconds;
-            total.termination = next.termination;
-        };
-        auto release = [&]() -> Status {
-            for (int ring = 0; ring < 4 && !summary->still_inverted.empty(); ++ring) {
-                const std::vector<Cell> region = grow_by_rings(mesh, summary->still_inverted, ring + 1);
-                // Held nodes first slide on the surface; sliding ones leave it.
-                for (Cell c : region)
-                    for (Vertex v : mesh.cell_vertices(c)) {
-                        std::uint8_t& h = held[static_cast<std::size_t>(v.idx())];
-                        if (h == 1) {
-                            constraints->set_role(v, VertexRole::surface);
-                            h = 2;
-                        } else if (h != 2 && constraints->role(v) == VertexRole::surface) {
-                            // Free to untangle (the untangler ignores ties), but tied to the
-                            // surface in the shape phase after it, as a loosened node is: untied,
-                            // a tip the release reaches retracts (bull at 30k: 4.9 cells short).
-                            constraints->set_role(v, VertexRole::free);
-                            constraints->keep_covering(v);
-                            ++report.released_nodes;
-                        }
+        // One run of the optimisation from the placed nodes, hexes judged in their own size or not;
+        // it records its released and loosened nodes, its notes and its summary in the report.
+        auto run_optimizer = [&](bool own_size, double time_limit) -> Status {
+            ConstraintOptions constraint_options;
+            constraint_options.boundary = BoundaryMode::surface;
+            constraint_options.surface = surface;
+            constraint_options.feature_angle_degrees = options.feature_angle_degrees;
+            constraint_options.fixed_property.clear();  // as in the place stage: the pipeline decides what is held
+            if (options.keep == KeepSides::both)
+                for (Vertex v : mesh.vertices())
+                    if (mesh.is_boundary(v)) constraint_options.fixed.push_back(v);
+            auto constraints = make_constraints(mesh, constraint_options);
+            if (!constraints) return constraints.error();
+            if (options.keep == KeepSides::both)
+                for (Vertex v : interface_nodes) constraints->set_role(v, VertexRole::surface);
+            for (Vertex v : pinned) constraints->set_role(v, VertexRole::fixed);
+            // Over a hole there is no surface to slide on: those nodes move freely.
+            for (Vertex v : over_holes) constraints->set_role(v, VertexRole::free);
+            std::vector<std::uint8_t> held(mesh.vertex_slots(), 0);
+            if (!options.slide)
+                for (Vertex v : interface_nodes)
+                    if (constraints->role(v) == VertexRole::surface) {
+                        constraints->set_role(v, VertexRole::fixed);
+                        held[static_cast<std::size_t>(v.idx())] = 1;
                     }
-                for (std::uint8_t& h : held)
-                    if (h == 2) h = 0;
-                say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
-                    " surface nodes released");
-                OptimizeOptions local = optimizer;
-                local.local_threshold = 0.2;
-                local.rings = 2 + ring;
-                summary = optimize(mesh, *constraints, local);
-                if (!summary) return summary.error();
-                add(*summary);
+            if (options.tether > 0.0) constraints->tether_surface_vertices(mesh, options.tether, options.tether_free_radius);
+            if (options.cover > 0.0) {
+                const HexSetBoundary quads = hex_set_boundary(mesh, cells_where_material(mesh, 1));
+                std::vector<std::array<Vertex, 4>> faces;
+                faces.reserve(quads.quads.size());
+                for (HalfFace h : quads.quads) faces.push_back(mesh.halfface_vertices(h));
+                constraints->cover_surface(mesh, std::move(faces), options.cover, options.cover_tolerance,
+                                           options.cover_reach > 0.0 ? options.cover_reach : std::numeric_limits<double>::infinity());
             }
-            return Ok{};
-        };
-        if (Status s = release(); !s) return s.error();
-        if (!options.slide && options.slide_locally) {
-            // The held nodes slide now, but only around the hexes still poor (below 0.35): the rest
-            // of the boundary keeps the placement's fidelity.
-            for (std::size_t i = 0; i < held.size(); ++i)
-                if (held[i] == 1) constraints->set_role(Vertex(static_cast<std::int32_t>(i)), VertexRole::surface);
-            std::fill(held.begin(), held.end(), 0);
-            OptimizeOptions local = optimizer;
-            local.time_limit_seconds = remaining();
-            local.local_threshold = 0.35;
-            local.rings = 2;
-            summary = optimize(mesh, *constraints, local);
+            OptimizeOptions optimizer = options.optimizer;
+            optimizer.time_limit_seconds = time_limit;
+            // A fresh placement untangles in a few rounds or not at all with the nodes on the surface
+            // (where a thin part puts both sides within a cell): the release below handles the rest.
+            optimizer.max_untangle_rounds = std::min(optimizer.max_untangle_rounds, options.max_untangle_rounds);
+            optimizer.threads = options.threads;
+            optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
+            // On a refined grid the hexes differ in size by design (a third of a cell, and less in the
+            // sheets over them): each is judged in its own size, or the untangling's regularisation,
+            // set in the mean edge length, lets clusters of small hexes collapse (docs/benchmarks.md).
+            optimizer.own_size = own_size || optimizer.own_size || report.refined_cells > 0 || report.transition_cells > 0;
+            // Untangling works through the mean-ratio barrier whatever the shape objective: with the
+            // condition number as the barrier bunny00's 80 placed inverted hexes stayed inverted.
+            std::optional<OptimizeSummary> untangled;
+            if (optimizer.objective != ShapeObjective::mean_ratio && report.placed_inverted > 0) {
+                OptimizeOptions first = optimizer;
+                first.objective = ShapeObjective::mean_ratio;
+                auto run = untangle(mesh, *constraints, first);
+                if (!run) return run.error();
+                untangled = std::move(*run);
+            }
+            auto summary = optimize(mesh, *constraints, optimizer);
             if (!summary) return summary.error();
-            add(*summary);
-            say("optimize: sliding around the poor hexes: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
-            if (Status s = release(); !s) return s.error();
-        }
-        if (report.released_nodes > 0 && summary->still_inverted.empty()) {
-            // The release's runs are local: the shape phase and the polish over the whole mesh,
-            // which the first run skipped while hexes were inverted, come now.
-            OptimizeOptions whole = optimizer;
-            whole.time_limit_seconds = remaining();
-            summary = optimize(mesh, *constraints, whole);
-            if (!summary) return summary.error();
-            add(*summary);
-            say("optimize: the whole mesh again: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
-        }
-        if ((options.quality_floor > 0.0 || options.loosen_reach > 0.0) && summary->still_inverted.empty()) {
-            // Two kinds of hexes are held by the surface: those still below the quality floor
-            // (where the surface curves within a cell, a boundary face on it cannot be square) and
-            // those where the mesh fell short of the surface (at a tip the projection fights the
-            // coverage ties). Their surface nodes leave the surface but stay tied to it (to the
-            // samples their quads cover, and each to its closest point), one more ring of hexes
-            // each round, and the region (with the hexes below the floor) is optimised again. A
-            // quality step is kept if the minimum does not drop (the optimiser's rule: else the
-            // optimiser keeps its input, and the nodes stay loose); a step for the hexes short of
-            // the surface only if it leaves the mesh no farther short than before anywhere: else it
-            // is undone and no more such steps are made.
-            const double reach = options.loosen_reach > 0.0 ? options.loosen_reach * report.size : std::numeric_limits<double>::infinity();
-            bool reach_steps = options.loosen_reach > 0.0;
-            std::size_t floor_loosened = 0, reach_loosened = 0;
-            auto loosen = [&](std::vector<Cell> seeds, int ring) {
-                std::vector<Vertex> loosened;
-                for (Cell c : grow_by_rings(mesh, std::move(seeds), ring))
-                    for (Vertex v : mesh.cell_vertices(c))
-                        if (constraints->role(v) == VertexRole::surface) {
-                            constraints->set_role(v, VertexRole::free);
-                            constraints->keep_covering(v);
-                            loosened.push_back(v);
-                        }
-                return loosened;
+            if (untangled) {
+                summary->before = untangled->before;
+                summary->iterations += untangled->iterations;
+                summary->untangle_rounds += untangled->untangle_rounds;
+                summary->untangle_seconds += untangled->total_seconds;
+                summary->total_seconds += untangled->total_seconds;
+            }
+            // Where hexes stay inverted, the surface constraint is what holds them (a node pinned to a
+            // fold of the surface, a sheet squeezed against a thin wall): let the surface nodes around
+            // them off the surface, one more ring of hexes each time, and untangle that region again.
+            OptimizeSummary total = *summary;
+            // One time limit for all the runs below: each gets what is left of it.
+            const double limit = optimizer.time_limit_seconds;
+            auto remaining = [&]() { return limit > 0 ? std::max(limit - total.total_seconds, 1e-3) : 0.0; };
+            auto add = [&total](const OptimizeSummary& next) {
+                total.after = next.after;
+                total.still_inverted = next.still_inverted;
+                total.iterations += next.iterations;
+                total.untangle_rounds += next.untangle_rounds;
+                total.total_seconds += next.total_seconds;
+                total.termination = next.termination;
             };
-            auto optimize_around = [&](std::vector<Cell> local_cells) -> Status {
+            auto release = [&]() -> Status {
+                for (int ring = 0; ring < 4 && !summary->still_inverted.empty(); ++ring) {
+                    const std::vector<Cell> region = grow_by_rings(mesh, summary->still_inverted, ring + 1);
+                    // Held nodes first slide on the surface; sliding ones leave it.
+                    for (Cell c : region)
+                        for (Vertex v : mesh.cell_vertices(c)) {
+                            std::uint8_t& h = held[static_cast<std::size_t>(v.idx())];
+                            if (h == 1) {
+                                constraints->set_role(v, VertexRole::surface);
+                                h = 2;
+                            } else if (h != 2 && constraints->role(v) == VertexRole::surface) {
+                                // Free to untangle (the untangler ignores ties), but tied to the
+                                // surface in the shape phase after it, as a loosened node is: untied,
+                                // a tip the release reaches retracts (bull at 30k: 4.9 cells short).
+                                constraints->set_role(v, VertexRole::free);
+                                constraints->keep_covering(v);
+                                ++report.released_nodes;
+                            }
+                        }
+                    for (std::uint8_t& h : held)
+                        if (h == 2) h = 0;
+                    say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
+                        " surface nodes released");
+                    OptimizeOptions local = optimizer;
+                    local.local_threshold = 0.2;
+                    local.rings = 2 + ring;
+                    summary = optimize(mesh, *constraints, local);
+                    if (!summary) return summary.error();
+                    add(*summary);
+                }
+                return Ok{};
+            };
+            if (Status s = release(); !s) return s.error();
+            if (!options.slide && options.slide_locally) {
+                // The held nodes slide now, but only around the hexes still poor (below 0.35): the rest
+                // of the boundary keeps the placement's fidelity.
+                for (std::size_t i = 0; i < held.size(); ++i)
+                    if (held[i] == 1) constraints->set_role(Vertex(static_cast<std::int32_t>(i)), VertexRole::surface);
+                std::fill(held.begin(), held.end(), 0);
                 OptimizeOptions local = optimizer;
                 local.time_limit_seconds = remaining();
-                local.local_threshold = options.quality_floor;
-                local.local_cells = std::move(local_cells);
+                local.local_threshold = 0.35;
                 local.rings = 2;
                 summary = optimize(mesh, *constraints, local);
                 if (!summary) return summary.error();
-                return Ok{};
-            };
-            for (int ring = 0; ring < 3; ++ring) {
-                if (limit > 0 && total.total_seconds >= limit) break;
-                std::vector<Cell> poor;
-                if (options.quality_floor > 0.0)
-                    for (Cell c : mesh.cells())
-                        if (hex_scaled_jacobian(mesh.cell_points(c)) < options.quality_floor) poor.push_back(c);
-                const bool any_poor = !poor.empty();
-                if (any_poor) {
-                    const double min_before = summary->after.min_scaled_jacobian;
-                    const std::vector<Vertex> loosened = loosen(std::move(poor), ring);
-                    if (!loosened.empty()) {
-                        if (Status s = optimize_around({}); !s) return s.error();
-                        add(*summary);
-                        floor_loosened += loosened.size();
-                        say("optimize: " + count_text(loosened.size()) + " surface nodes of the hexes below " + std::to_string(options.quality_floor) +
-                            " let off the surface: min scaled Jacobian " + std::to_string(min_before) + " -> " +
-                            std::to_string(summary->after.min_scaled_jacobian));
-                    }
-                }
-                bool any_short = false;
-                if (reach_steps) {
-                    const ShortOfTheSurface before = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach);
-                    any_short = !before.cells.empty();
-                    std::vector<Vec3> positions_before(mesh.vertex_slots());
-                    for (Vertex v : mesh.vertices()) positions_before[static_cast<std::size_t>(v.idx())] = mesh.position(v);
-                    const std::vector<Vertex> loosened = any_short ? loosen(before.cells, ring) : std::vector<Vertex>{};
-                    if (!loosened.empty()) {
-                        const OptimizeSummary summary_before = *summary;
-                        if (Status s = optimize_around(before.cells); !s) return s.error();
-                        const double farthest = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach).farthest;
-                        const std::string cells_text = std::to_string(farthest / report.size) + " cells short of the surface at most (" +
-                                                       std::to_string(before.farthest / report.size) + " before)";
-                        if (farthest > before.farthest) {
-                            for (Vertex v : mesh.vertices()) mesh.set_position(v, positions_before[static_cast<std::size_t>(v.idx())]);
-                            for (Vertex v : loosened) constraints->set_role(v, VertexRole::surface);
-                            total.total_seconds += summary->total_seconds;  // spent, for the time limit
-                            summary = summary_before;
-                            reach_steps = false;
-                            say("optimize: letting " + count_text(loosened.size()) + " surface nodes short of the surface off it left the mesh " +
-                                cells_text + ": undone");
-                        } else {
+                add(*summary);
+                say("optimize: sliding around the poor hexes: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+                if (Status s = release(); !s) return s.error();
+            }
+            if (report.released_nodes > 0 && summary->still_inverted.empty()) {
+                // The release's runs are local: the shape phase and the polish over the whole mesh,
+                // which the first run skipped while hexes were inverted, come now.
+                OptimizeOptions whole = optimizer;
+                whole.time_limit_seconds = remaining();
+                summary = optimize(mesh, *constraints, whole);
+                if (!summary) return summary.error();
+                add(*summary);
+                say("optimize: the whole mesh again: min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+            }
+            if ((options.quality_floor > 0.0 || options.loosen_reach > 0.0) && summary->still_inverted.empty()) {
+                // Two kinds of hexes are held by the surface: those still below the quality floor
+                // (where the surface curves within a cell, a boundary face on it cannot be square) and
+                // those where the mesh fell short of the surface (at a tip the projection fights the
+                // coverage ties). Their surface nodes leave the surface but stay tied to it (to the
+                // samples their quads cover, and each to its closest point), one more ring of hexes
+                // each round, and the region (with the hexes below the floor) is optimised again. A
+                // quality step is kept if the minimum does not drop (the optimiser's rule: else the
+                // optimiser keeps its input, and the nodes stay loose); a step for the hexes short of
+                // the surface only if it leaves the mesh no farther short than before anywhere: else it
+                // is undone and no more such steps are made.
+                const double reach = options.loosen_reach > 0.0 ? options.loosen_reach * report.size : std::numeric_limits<double>::infinity();
+                bool reach_steps = options.loosen_reach > 0.0;
+                std::size_t floor_loosened = 0, reach_loosened = 0;
+                auto loosen = [&](std::vector<Cell> seeds, int ring) {
+                    std::vector<Vertex> loosened;
+                    for (Cell c : grow_by_rings(mesh, std::move(seeds), ring))
+                        for (Vertex v : mesh.cell_vertices(c))
+                            if (constraints->role(v) == VertexRole::surface) {
+                                constraints->set_role(v, VertexRole::free);
+                                constraints->keep_covering(v);
+                                loosened.push_back(v);
+                            }
+                    return loosened;
+                };
+                auto optimize_around = [&](std::vector<Cell> local_cells) -> Status {
+                    OptimizeOptions local = optimizer;
+                    local.time_limit_seconds = remaining();
+                    local.local_threshold = options.quality_floor;
+                    local.local_cells = std::move(local_cells);
+                    local.rings = 2;
+                    summary = optimize(mesh, *constraints, local);
+                    if (!summary) return summary.error();
+                    return Ok{};
+                };
+                for (int ring = 0; ring < 3; ++ring) {
+                    if (limit > 0 && total.total_seconds >= limit) break;
+                    std::vector<Cell> poor;
+                    if (options.quality_floor > 0.0)
+                        for (Cell c : mesh.cells())
+                            if (hex_scaled_jacobian(mesh.cell_points(c)) < options.quality_floor) poor.push_back(c);
+                    const bool any_poor = !poor.empty();
+                    if (any_poor) {
+                        const double min_before = summary->after.min_scaled_jacobian;
+                        const std::vector<Vertex> loosened = loosen(std::move(poor), ring);
+                        if (!loosened.empty()) {
+                            if (Status s = optimize_around({}); !s) return s.error();
                             add(*summary);
-                            reach_loosened += loosened.size();
-                            say("optimize: " + count_text(loosened.size()) + " surface nodes short of the surface let off it: " + cells_text +
-                                ", min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+                            floor_loosened += loosened.size();
+                            say("optimize: " + count_text(loosened.size()) + " surface nodes of the hexes below " + std::to_string(options.quality_floor) +
+                                " let off the surface: min scaled Jacobian " + std::to_string(min_before) + " -> " +
+                                std::to_string(summary->after.min_scaled_jacobian));
                         }
                     }
+                    bool any_short = false;
+                    if (reach_steps) {
+                        const ShortOfTheSurface before = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach);
+                        any_short = !before.cells.empty();
+                        std::vector<Vec3> positions_before(mesh.vertex_slots());
+                        for (Vertex v : mesh.vertices()) positions_before[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+                        const std::vector<Vertex> loosened = any_short ? loosen(before.cells, ring) : std::vector<Vertex>{};
+                        if (!loosened.empty()) {
+                            const OptimizeSummary summary_before = *summary;
+                            if (Status s = optimize_around(before.cells); !s) return s.error();
+                            const double farthest = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, reach).farthest;
+                            const std::string cells_text = std::to_string(farthest / report.size) + " cells short of the surface at most (" +
+                                                           std::to_string(before.farthest / report.size) + " before)";
+                            if (farthest > before.farthest) {
+                                for (Vertex v : mesh.vertices()) mesh.set_position(v, positions_before[static_cast<std::size_t>(v.idx())]);
+                                for (Vertex v : loosened) constraints->set_role(v, VertexRole::surface);
+                                total.total_seconds += summary->total_seconds;  // spent, for the time limit
+                                summary = summary_before;
+                                reach_steps = false;
+                                say("optimize: letting " + count_text(loosened.size()) + " surface nodes short of the surface off it left the mesh " +
+                                    cells_text + ": undone");
+                            } else {
+                                add(*summary);
+                                reach_loosened += loosened.size();
+                                say("optimize: " + count_text(loosened.size()) + " surface nodes short of the surface let off it: " + cells_text +
+                                    ", min scaled Jacobian " + std::to_string(summary->after.min_scaled_jacobian));
+                            }
+                        }
+                    }
+                    if (!any_poor && !any_short) break;
                 }
-                if (!any_poor && !any_short) break;
+                report.loosened_nodes = floor_loosened + reach_loosened;
+                if (floor_loosened > 0)
+                    report.notes.push_back(count_text(floor_loosened) + " surface nodes were let off the surface, still tied to it, to lift the hexes below " +
+                                           std::to_string(options.quality_floor));
+                if (reach_loosened > 0)
+                    report.notes.push_back(count_text(reach_loosened) + " surface nodes were let off the surface, still tied to it, where the mesh fell " +
+                                           "more than " + std::to_string(options.loosen_reach) + " cells short of it");
             }
-            report.loosened_nodes = floor_loosened + reach_loosened;
-            if (floor_loosened > 0)
-                report.notes.push_back(count_text(floor_loosened) + " surface nodes were let off the surface, still tied to it, to lift the hexes below " +
-                                       std::to_string(options.quality_floor));
-            if (reach_loosened > 0)
-                report.notes.push_back(count_text(reach_loosened) + " surface nodes were let off the surface, still tied to it, where the mesh fell " +
-                                       "more than " + std::to_string(options.loosen_reach) + " cells short of it");
+            if (report.released_nodes > 0)
+                report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");
+            report.optimizer = std::move(total);
+            return Ok{};
+        };
+        const bool own_size_first = options.optimizer.own_size || report.refined_cells > 0 || report.transition_cells > 0;
+        std::vector<Vec3> placed(mesh.vertex_slots());
+        for (Vertex v : mesh.vertices()) placed[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+        const std::size_t notes_before = report.notes.size();
+        const double limit = options.optimizer.time_limit_seconds;
+        if (Status s = run_optimizer(own_size_first, limit); !s) return s.error();
+        const double left = limit > 0.0 ? limit - report.optimizer->total_seconds : 0.0;
+        if (options.retry_in_own_size && !own_size_first && report.optimizer->after.inverted > 0 && (limit <= 0.0 || left > 0.0)) {
+            // Hexes left inverted are often clusters crushed to a fraction of the mean size (thin
+            // wings, blade tips), where the untangling's regularisation, set in the mean edge
+            // length, cannot tell them apart: optimise again from the placed nodes with every hex
+            // judged in its own size, and keep whichever run leaves fewer inverted.
+            const SurfaceToHexReport first = report;
+            std::vector<Vec3> first_positions(mesh.vertex_slots());
+            for (Vertex v : mesh.vertices()) {
+                first_positions[static_cast<std::size_t>(v.idx())] = mesh.position(v);
+                mesh.set_position(v, placed[static_cast<std::size_t>(v.idx())]);
+            }
+            report.notes.resize(notes_before);
+            report.released_nodes = 0;
+            report.loosened_nodes = 0;
+            say("optimize: " + count_text(first.optimizer->after.inverted) + " hexes left inverted: again from the placed nodes, each hex judged in its own size");
+            if (Status s = run_optimizer(true, left); !s) return s.error();
+            const std::size_t again = report.optimizer->after.inverted;
+            const double spent = first.optimizer->total_seconds;
+            if (again < first.optimizer->after.inverted) {
+                report.optimizer->total_seconds += spent;
+                report.notes.push_back("the optimiser left " + count_text(first.optimizer->after.inverted) +
+                                       " hexes inverted judging them in the mean size; judged each in its own size, " + count_text(again) +
+                                       ": that run is kept");
+            } else {
+                const double seconds = report.optimizer->total_seconds;
+                report = first;
+                report.optimizer->total_seconds += seconds;
+                for (Vertex v : mesh.vertices()) mesh.set_position(v, first_positions[static_cast<std::size_t>(v.idx())]);
+                report.notes.push_back("judging each hex in its own size left " + count_text(again) + " hexes inverted, no fewer: the first run is kept");
+            }
         }
-        if (report.released_nodes > 0)
-            report.notes.push_back(count_text(report.released_nodes) + " surface nodes were let off the surface to untangle the hexes around them");
-        report.optimizer = std::move(total);
         report.stages.push_back(clock_optimize.finish(report.optimizer->termination));
         say("optimize: " + report.optimizer->termination + ", " + count_text(report.optimizer->after.inverted) + " inverted, min scaled Jacobian " +
             std::to_string(report.optimizer->after.min_scaled_jacobian));

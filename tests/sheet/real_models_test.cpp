@@ -86,5 +86,27 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
     EXPECT_GT(result->report.hole_nodes, 0u);
 }
 
+// rotor_small.off (genus 1, walls about a cell thick at this size): the optimisation in the mean
+// size left 47 to 51 hexes inverted at 3,000 hexes (clusters crushed against the walls); the second
+// run from the placed nodes, each hex judged in its own size, leaves none, and a note says so.
+TEST(RealCadModel, RotorSmallIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
+    const auto path = model("rotor_small.off");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = 3000;
+    auto result = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const HexMesh& mesh = result->mesh;
+    EXPECT_TRUE(check(mesh).ok());
+    std::size_t inverted = 0;
+    for (Cell cell : mesh.cells()) inverted += !(hex_scaled_jacobian(mesh.cell_points(cell)) > 0);
+    EXPECT_EQ(inverted, 0u);
+    bool noted = false;
+    for (const std::string& note : result->report.notes) noted = noted || note.find("judged each in its own size, 0: that run is kept") != std::string::npos;
+    EXPECT_TRUE(noted) << "the first run no longer leaves hexes inverted here: this test needs another case";
+}
+
 }  // namespace
 }  // namespace hexsheet

@@ -123,6 +123,10 @@ struct SurfaceToHexOptions {
         o.max_iterations = 60;
         return o;
     }();
+    /// When the optimisation leaves hexes inverted and did not judge each hex in its own size
+    /// (`optimizer.own_size`, or a refined grid), optimise again from the placed nodes with each
+    /// hex judged in its own size, and keep the run that leaves fewer inverted (a note says which).
+    bool retry_in_own_size = true;
     /// Rounds of the untangling schedule with every boundary node on the surface; hexes still
     /// inverted after them get the surface nodes around them released (up to four growing rings):
     /// free while untangling, tied to the surface in the shape phase (keep_covering).
