@@ -20,6 +20,21 @@ std::filesystem::path model(const std::string& name) {
     return base / "data" / "meshes" / name;
 }
 
+// The pipeline with its defaults at `hexes` hexes on the surface in `path`.
+Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes) {
+    auto surface = TriangleSurface::read(path.string());
+    if (!surface) return surface.error();
+    SurfaceToHexOptions options;
+    options.target_hexes = hexes;
+    return surface_to_hex(*surface, options);
+}
+
+std::size_t inverted_hexes(const HexMesh& mesh) {
+    std::size_t inverted = 0;
+    for (Cell cell : mesh.cells()) inverted += !(hex_scaled_jacobian(mesh.cell_points(cell)) > 0);
+    return inverted;
+}
+
 struct Case {
     const char* file;
     std::size_t hexes;
@@ -72,17 +87,10 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
 TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
     const auto path = model("mannequin-devil.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto surface = TriangleSurface::read(path.string());
-    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
-    SurfaceToHexOptions options;
-    options.target_hexes = 8000;
-    auto result = surface_to_hex(*surface, options);
+    auto result = mesh_model(path, 8000);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
-    const HexMesh& mesh = result->mesh;
-    EXPECT_TRUE(check(mesh).ok());
-    std::size_t inverted = 0;
-    for (Cell cell : mesh.cells()) inverted += !(hex_scaled_jacobian(mesh.cell_points(cell)) > 0);
-    EXPECT_EQ(inverted, 0u);
+    EXPECT_TRUE(check(result->mesh).ok());
+    EXPECT_EQ(inverted_hexes(result->mesh), 0u);
     EXPECT_GT(result->report.hole_nodes, 0u);
 }
 
@@ -92,17 +100,10 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
 TEST(RealCadModel, RotorSmallIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
     const auto path = model("rotor_small.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto surface = TriangleSurface::read(path.string());
-    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
-    SurfaceToHexOptions options;
-    options.target_hexes = 3000;
-    auto result = surface_to_hex(*surface, options);
+    auto result = mesh_model(path, 3000);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
-    const HexMesh& mesh = result->mesh;
-    EXPECT_TRUE(check(mesh).ok());
-    std::size_t inverted = 0;
-    for (Cell cell : mesh.cells()) inverted += !(hex_scaled_jacobian(mesh.cell_points(cell)) > 0);
-    EXPECT_EQ(inverted, 0u);
+    EXPECT_TRUE(check(result->mesh).ok());
+    EXPECT_EQ(inverted_hexes(result->mesh), 0u);
     bool noted = false;
     for (const std::string& note : result->report.notes) noted = noted || note.find("judged each in its own size, 0: that run is kept") != std::string::npos;
     EXPECT_TRUE(noted) << "the first run no longer leaves hexes inverted here: this test needs another case";
