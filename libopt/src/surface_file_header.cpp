@@ -54,60 +54,120 @@ std::optional<std::string> check_off(const std::string& path, std::ifstream& fil
     return std::nullopt;
 }
 
+// The bytes of a PLY scalar type, 0 for a name PLY does not have.
+std::uintmax_t ply_type_bytes(const std::string& type) {
+    if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+    if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+    if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" || type == "float32") return 4;
+    if (type == "double" || type == "float64") return 8;
+    return 0;
+}
+
+// OpenMesh 9's PLY reader crashes (SIGSEGV) or loops for ever on some broken headers (a keyword
+// with a typo, no end_header), so the header is checked line by line first, against the PLY
+// format, and a broken one is refused naming the line.
 std::optional<std::string> check_ply(const std::string& path, std::ifstream& file, std::uintmax_t size) {
     std::string line;
     int number = 0, vertex_line = 0;
-    bool ascii = true;
+    bool ascii = true, format = false, face_list = false;
     std::uintmax_t vertices = 0, faces = 0, vertex_bytes = 0, vertex_values = 0;
     std::string element;
+    auto refuse = [&](const std::string& why) { return path + ": line " + std::to_string(number) + " of the PLY header: " + why; };
+    // A header is short; a file without end_header in its first 64 KiB has none.
+    std::uintmax_t read = 0;
     while (std::getline(file, line)) {
         ++number;
+        read += line.size() + 1;
+        if (read > 65536) return refuse("no end_header in the first 64 KiB");
+        if (!line.empty() && line.back() == '\r') line.pop_back();
         std::istringstream words(line);
-        std::string keyword;
+        std::string keyword, extra;
         words >> keyword;
-        if (number == 1 && keyword != "ply") return std::nullopt;
+        if (number == 1) {
+            if (keyword != "ply" || (words >> extra)) return std::nullopt;  // not a PLY file: OpenMesh says so
+            continue;
+        }
+        if (keyword == "comment" || keyword == "obj_info") continue;
         if (keyword == "format") {
-            std::string format;
-            words >> format;
-            ascii = format == "ascii";
+            std::string kind, version;
+            words >> kind >> version;
+            if ((kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian") || version != "1.0" || (words >> extra))
+                return refuse("expected 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" + line + "'");
+            ascii = kind == "ascii";
+            format = true;
         } else if (keyword == "element") {
-            std::intmax_t count = -1;
-            words >> element >> count;
-            if (count < 0) return std::nullopt;
+            std::string count_text;
+            words >> element >> count_text;
+            if (element.empty() || count_text.empty() || count_text.find_first_not_of("0123456789") != std::string::npos || count_text.size() > 18 ||
+                (words >> extra))
+                return refuse("expected 'element NAME COUNT', got '" + line + "'");
+            const std::uintmax_t count = std::stoull(count_text);
             if (element == "vertex") {
-                vertices = static_cast<std::uintmax_t>(count);
+                vertices = count;
                 vertex_line = number;
             } else if (element == "face") {
-                faces = static_cast<std::uintmax_t>(count);
+                faces = count;
             }
-        } else if (keyword == "property" && element == "vertex") {
-            std::string type;
+        } else if (keyword == "property") {
+            if (element.empty()) return refuse("a property before any element");
+            std::string type, name;
             words >> type;
-            if (type == "list") return std::nullopt;  // not a vertex PLY describes plainly
-            ++vertex_values;
-            vertex_bytes += type == "double" || type == "float64" || type == "int64" || type == "uint64" ? 8
-                            : type == "short" || type == "ushort" || type == "int16" || type == "uint16"  ? 2
-                            : type == "char" || type == "uchar" || type == "int8" || type == "uint8"      ? 1
-                                                                                                           : 4;
+            if (type == "list") {
+                std::string count_type, item_type;
+                words >> count_type >> item_type >> name;
+                if (ply_type_bytes(count_type) == 0 || ply_type_bytes(item_type) == 0 || name.empty() || (words >> extra))
+                    return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + line + "'");
+                if (element == "vertex") return refuse("a list property of the vertices");
+                if (element == "face") face_list = true;
+            } else {
+                words >> name;
+                if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + line + "'");
+                if (element == "vertex") {
+                    ++vertex_values;
+                    vertex_bytes += ply_type_bytes(type);
+                }
+            }
         } else if (keyword == "end_header") {
+            if (!format) return refuse("end_header before any format line");
+            if (vertex_values < 3) return refuse("end_header, but the vertices have fewer than three properties");
+            if (faces > 0 && !face_list) return refuse("end_header, but the faces have no list of vertex indices");
             const std::uintmax_t vertex_size = std::max<std::uintmax_t>(ascii ? 2 * vertex_values : vertex_bytes, 1);
             const std::uintmax_t face_size = ascii ? ascii_face : binary_face;
             if (too_many(vertices, vertex_size, faces, face_size, size)) return counts_message(path, vertex_line, vertices, faces, size);
             return std::nullopt;
+        } else {
+            return refuse("unknown keyword '" + keyword + "'");
         }
     }
-    return std::nullopt;
+    return refuse("the file ends before end_header");
+}
+
+std::optional<std::string> check_stl(const std::string& path, std::ifstream& file, std::uintmax_t size) {
+    // A binary STL: an 80-byte header, a little-endian 32-bit triangle count, 50 bytes per
+    // triangle. A file that starts with "solid" is taken as ASCII (which has no count) unless its
+    // size is exactly what its count says.
+    constexpr std::uintmax_t header = 84, triangle = 50;
+    if (size < header) return std::nullopt;
+    char head[header];
+    if (!file.read(head, static_cast<std::streamsize>(header))) return std::nullopt;
+    std::uintmax_t count = 0;
+    for (int i = 3; i >= 0; --i) count = count * 256 + static_cast<unsigned char>(head[80 + i]);
+    if (std::string(head, 5) == "solid") return std::nullopt;
+    if (count <= (size - header) / triangle) return std::nullopt;
+    return path + ": the binary STL header declares " + std::to_string(count) + " triangles, but the file has room for " +
+           std::to_string((size - header) / triangle) + " (84 bytes and 50 per triangle; a truncated file?)";
 }
 
 }  // namespace
 
 std::optional<std::string> implausible_declared_counts(const std::string& path, const std::string& extension) {
-    if (extension != ".off" && extension != ".ply") return std::nullopt;
+    if (extension != ".off" && extension != ".ply" && extension != ".stl") return std::nullopt;
     std::error_code error;
     const std::uintmax_t size = std::filesystem::file_size(path, error);
     if (error) return std::nullopt;
     std::ifstream file(path, std::ios::binary);
     if (!file) return std::nullopt;
+    if (extension == ".stl") return check_stl(path, file, size);
     return extension == ".off" ? check_off(path, file, size) : check_ply(path, file, size);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -261,6 +262,73 @@ TEST(TriangleSurface, ReadRefusesCountsTheFileCannotHoldNamingTheLine) {
     auto e = TriangleSurface::read(exact_ply.string());
     ASSERT_TRUE(e.ok()) << e.error().message;
     EXPECT_EQ(e.value().triangles().size(), 1u);
+}
+
+TEST(TriangleSurface, ReadRefusesABinaryStlShorterThanItsCount) {
+    // 80 header bytes, a little-endian count, then 50 bytes per triangle: normal, three corners,
+    // two attribute bytes.
+    auto stl = [](std::uint32_t count, int triangles) {
+        std::string bytes(80, 'x');
+        for (int i = 0; i < 4; ++i) bytes += static_cast<char>((count >> (8 * i)) & 0xff);
+        const float values[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+        for (int t = 0; t < triangles; ++t) {
+            bytes.append(reinterpret_cast<const char*>(values), sizeof values);
+            bytes.append(2, '\0');
+        }
+        return bytes;
+    };
+    const auto truncated = temp_path("truncated.stl");
+    std::ofstream(truncated, std::ios::binary) << stl(1000, 1);
+    auto a = TriangleSurface::read(truncated.string());
+    ASSERT_FALSE(a.ok());
+    EXPECT_NE(a.error().message.find(truncated.string() + ": the binary STL header declares 1000 triangles, but the file has room for 1"),
+              std::string::npos)
+        << a.error().message;
+    const auto whole = temp_path("whole.stl");
+    std::ofstream(whole, std::ios::binary) << stl(1, 1);
+    auto b = TriangleSurface::read(whole.string());
+    ASSERT_TRUE(b.ok()) << b.error().message;
+    EXPECT_EQ(b.value().triangles().size(), 1u);
+}
+
+TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
+    // OpenMesh 9 crashed (SIGSEGV) on the first two and looped for ever on the third.
+    const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    const std::string vertex = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+    const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+    struct Broken {
+        std::string header;
+        std::string expected;
+    };
+    const std::vector<Broken> cases = {
+        {"ply\nformat ascii 1.0\nelem\xe7nt vertex 3\nproperty float x\nproperty float y\nproperty float z\n" + face + "end_header\n",
+         "line 3 of the PLY header: unknown keyword 'elem\xe7nt'"},
+        {"ply\nformat ascii 1.property float x\n" + face + "end_header\n", "line 2 of the PLY header: expected 'format"},
+        {"ply\nformat ascii 1.0\n" + vertex + face + "end_he", "the PLY header: unknown keyword 'end_he0'"},
+        {"ply\nformat ascii 1.0\n" + vertex + "element face,1\nproperty list uchar int vertex_indices\nend_header\n",
+         "line 7 of the PLY header: expected 'element NAME COUNT'"},
+        {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" + face + "end_header\n", "fewer than three properties"},
+        {"ply\nformat ascii 1.0\n" + vertex + face, "line 9 of the PLY header: unknown keyword '0'"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const auto path = temp_path("broken" + std::to_string(i) + ".ply");
+        write_file(path, cases[i].header + body);
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_FALSE(s.ok()) << i;
+        EXPECT_NE(s.error().message.find(path.string() + ": "), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find(cases[i].expected), std::string::npos) << s.error().message;
+    }
+    const auto cut = temp_path("cut.ply");
+    write_file(cut, "ply\nformat ascii 1.0\n" + vertex);
+    auto c = TriangleSurface::read(cut.string());
+    ASSERT_FALSE(c.ok());
+    EXPECT_NE(c.error().message.find("the file ends before end_header"), std::string::npos) << c.error().message;
+    // The same header unbroken reads, with a comment and a CRLF line.
+    const auto good = temp_path("good.ply");
+    write_file(good, "ply\r\nformat ascii 1.0\ncomment made by hand\n" + vertex + face + "end_header\n" + body);
+    auto s = TriangleSurface::read(good.string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s.value().triangles().size(), 1u);
 }
 
 TEST(TriangleSurface, FromBoundaryOfOneHex) {
