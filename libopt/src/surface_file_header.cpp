@@ -26,6 +26,27 @@ bool too_many(std::uintmax_t vertices, std::uintmax_t vertex_bytes, std::uintmax
     return vertices * vertex_bytes + faces * face_bytes > room;
 }
 
+// Each face line of an ASCII OFF starts with its number of corners, which OpenMesh reserves before
+// it reads them: a face declaring 4 * 10^10 corners took a minute and most of the memory before
+// std::bad_alloc. A face may not have more corners than its line has room for.
+std::optional<std::string> check_off_faces(const std::string& path, std::ifstream& file, int number, std::intmax_t vertices, std::intmax_t faces) {
+    std::string line;
+    std::intmax_t seen = 0;
+    while (seen < vertices + faces && std::getline(file, line)) {
+        ++number;
+        const std::size_t first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#') continue;
+        if (seen++ < vertices) continue;
+        std::istringstream words(line.substr(first));
+        std::intmax_t corners = 0;
+        if (!(words >> corners)) return std::nullopt;  // OpenMesh reports it
+        if (corners < 0 || static_cast<std::uintmax_t>(corners) > (line.size() + 1) / 2)
+            return path + ": line " + std::to_string(number) + ": face " + std::to_string(seen - vertices - 1) + " declares " + std::to_string(corners) +
+                   " corners, more than its line holds";
+    }
+    return std::nullopt;
+}
+
 std::optional<std::string> check_off(const std::string& path, std::ifstream& file, std::uintmax_t size) {
     std::string line;
     int number = 0;
@@ -49,7 +70,7 @@ std::optional<std::string> check_off(const std::string& path, std::ifstream& fil
         if (!(words >> vertices >> faces) || vertices < 0 || faces < 0) return std::nullopt;
         if (too_many(static_cast<std::uintmax_t>(vertices), ascii_vertex, static_cast<std::uintmax_t>(faces), ascii_face, size))
             return counts_message(path, number, static_cast<std::uintmax_t>(vertices), static_cast<std::uintmax_t>(faces), size);
-        return std::nullopt;
+        return check_off_faces(path, file, number, vertices, faces);
     }
     return std::nullopt;
 }

@@ -250,6 +250,12 @@ TEST(TriangleSurface, ReadRefusesCountsTheFileCannotHoldNamingTheLine) {
     auto c = TriangleSurface::read(ply.string());
     ASSERT_FALSE(c.ok());
     EXPECT_NE(c.error().message.find(ply.string() + ": line 3 declares"), std::string::npos) << c.error().message;
+    // A face declaring more corners than its line holds: OpenMesh reserved 4 * 10^10 of them.
+    const auto corners = temp_path("corners.off");
+    write_file(corners, "OFF\n3 1 0\n0 0 0\n# a comment\n1 0 0\n0 1 0\n39999999999 0 1 2\n");
+    auto f = TriangleSurface::read(corners.string());
+    ASSERT_FALSE(f.ok());
+    EXPECT_NE(f.error().message.find(corners.string() + ": line 7: face 0 declares 39999999999 corners"), std::string::npos) << f.error().message;
     // Counts the file can hold are read as before: exactly one triangle's worth, no final newline.
     const auto exact = temp_path("exact.off");
     write_file(exact, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
