@@ -67,7 +67,10 @@ std::optional<std::string> check_off(const std::string& path, std::ifstream& fil
             if (words.eof()) continue;  // the counts are on the next line
         }
         std::intmax_t vertices = -1, faces = -1;
-        if (!(words >> vertices >> faces) || vertices < 0 || faces < 0) return std::nullopt;
+        if (!(words >> vertices >> faces)) return std::nullopt;
+        if (vertices < 0 || faces < 0)
+            return path + ": line " + std::to_string(number) + " declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+                   " faces: a count cannot be negative";
         if (too_many(static_cast<std::uintmax_t>(vertices), ascii_vertex, static_cast<std::uintmax_t>(faces), ascii_face, size))
             return counts_message(path, number, static_cast<std::uintmax_t>(vertices), static_cast<std::uintmax_t>(faces), size);
         return check_off_faces(path, file, number, vertices, faces);

@@ -80,6 +80,16 @@ Result<BackgroundGrid> make_background_grid(const Vec3& box_min, const Vec3& box
                                                   " cells, over the limit of " + std::to_string(options.max_cells) + "; a size of at least " +
                                                   std::to_string(fit) + " fits");
     }
+    // Sized for a hex count, a grid needs a few cells per hex it keeps (bunny00: 2); a surface
+    // whose thin extents are far below the cell (a sliver 4e10 long and 1 wide took 1.9 million
+    // hexes and two minutes for --cells 100) needs far more, and no mesh of it at that size is any
+    // use.
+    const double sized_limit = std::max(100.0 * static_cast<double>(options.target_hexes), 1e6);
+    if (options.size == 0.0 && cells > sized_limit)
+        return make_error(ErrorCode::invalid, "background grid: cells of size " + std::to_string(h) + ", sized for " + std::to_string(options.target_hexes) +
+                                                  " hexes, need " + std::to_string(static_cast<long long>(cells)) + " grid cells, over " +
+                                                  std::to_string(static_cast<long long>(sized_limit)) +
+                                                  ": the surface is far thinner than its bounding box is long; give --size");
     BackgroundGrid grid;
     grid.nx = static_cast<int>(nx);
     grid.ny = static_cast<int>(ny);

@@ -250,6 +250,11 @@ TEST(TriangleSurface, ReadRefusesCountsTheFileCannotHoldNamingTheLine) {
     auto c = TriangleSurface::read(ply.string());
     ASSERT_FALSE(c.ok());
     EXPECT_NE(c.error().message.find(ply.string() + ": line 3 declares"), std::string::npos) << c.error().message;
+    const auto negative = temp_path("negative.off");
+    write_file(negative, "OFF\n3 -14 0\n" + tail);
+    auto g = TriangleSurface::read(negative.string());
+    ASSERT_FALSE(g.ok());
+    EXPECT_NE(g.error().message.find("line 2 declares 3 vertices and -14 faces: a count cannot be negative"), std::string::npos) << g.error().message;
     // A face declaring more corners than its line holds: OpenMesh reserved 4 * 10^10 of them.
     const auto corners = temp_path("corners.off");
     write_file(corners, "OFF\n3 1 0\n0 0 0\n# a comment\n1 0 0\n0 1 0\n39999999999 0 1 2\n");

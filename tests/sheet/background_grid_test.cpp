@@ -118,5 +118,21 @@ TEST(BackgroundGridBand, RefusesANegativeBand) {
     EXPECT_NE(grid.error().message.find("band"), std::string::npos);
 }
 
+TEST(BackgroundGrid, RefusesToSizeForAHexCountASurfaceFarThinnerThanItsBox) {
+    // A sliver 4e10 long and 1 wide (a fuzzed tetrahedron): sized for 100 hexes, its cells need
+    // millions of grid cells; the grid is refused with the reason, and --size is still taken.
+    BackgroundGridOptions options;
+    options.target_hexes = 100;
+    auto sized = make_background_grid({0, 0, 0}, {1, 4.3e10, 1}, 7e9, 4.3e10, options);
+    ASSERT_FALSE(static_cast<bool>(sized));
+    EXPECT_NE(sized.error().message.find("far thinner than its bounding box is long; give --size"), std::string::npos) << sized.error().message;
+    // A box that is merely long keeps a few grid cells per hex.
+    auto rod = make_background_grid({0, 0, 0}, {1, 1000, 1}, 1000, 4002, options);
+    ASSERT_TRUE(static_cast<bool>(rod)) << rod.error().message;
+    options.size = 1e9;
+    auto given = make_background_grid({0, 0, 0}, {1, 4.3e10, 1}, 7e9, 4.3e10, options);
+    EXPECT_TRUE(static_cast<bool>(given)) << given.error().message;
+}
+
 }  // namespace
 }  // namespace hexsheet
