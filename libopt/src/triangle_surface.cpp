@@ -1,6 +1,7 @@
 #include "hexsheet/opt/triangle_surface.h"
 
-#include "surface_file_header.h"
+#include "ascii_off.h"
+#include "surface_file_checks.h"
 
 // OpenMesh: the IO header before the mesh type, so that the readers are registered with it.
 // clang-format off
@@ -148,24 +149,40 @@ Result<TriangleSurface> TriangleSurface::from_triangles(std::vector<Vec3> points
 
 namespace {
 
-// The file's lines except those blank or starting with '#' (after spaces), when its first such
-// line is an ASCII OFF header; nullopt for a binary OFF or a file that cannot be read.
-std::optional<std::string> ascii_off_without_comments(const std::string& path) {
-    std::ifstream file(path, std::ios::binary);
-    if (!file) return std::nullopt;
-    std::string out, line;
-    bool header = true;
-    while (std::getline(file, line)) {
-        const std::size_t first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        if (header) {
-            if (line.find("OFF") == std::string::npos || line.find("BINARY") != std::string::npos) return std::nullopt;
-            header = false;
-        }
-        out += line;
-        out += '\n';
+struct SurfaceArrays {
+    std::vector<Vec3> points;
+    std::vector<std::array<std::int32_t, 3>> triangles;
+};
+
+// Through OpenMesh, after the checks of surface_file_checks.h. OpenMesh reports only a bool;
+// std::bad_alloc while reading is told apart from a refused file.
+Result<SurfaceArrays> read_with_openmesh(const std::string& path, const std::string& extension) {
+    if (auto message = opt_detail::problem_before_reading(path, extension)) return make_error(ErrorCode::parse, *message);
+    OpenMeshTriangles mesh;
+    bool read = false;
+    try {
+        read = OpenMesh::IO::read_mesh(mesh, path);
+    } catch (const std::bad_alloc&) {
+        return make_error(ErrorCode::io, path + ": not enough memory to read the file");
     }
-    if (header) return std::nullopt;
+    if (!read) return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));
+    // TriMesh has split polygons into triangle fans while reading.
+    SurfaceArrays out;
+    out.points.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) {
+        const auto& p = mesh.point(v);
+        out.points.push_back({p[0], p[1], p[2]});
+    }
+    out.triangles.reserve(mesh.n_faces());
+    for (auto f : mesh.faces()) {
+        std::array<std::int32_t, 3> t{};
+        int i = 0;
+        for (auto v : f.vertices()) {
+            if (i == 3) break;
+            t[static_cast<std::size_t>(i++)] = v.idx();
+        }
+        if (i == 3) out.triangles.push_back(t);
+    }
     return out;
 }
 
@@ -181,52 +198,24 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     // OpenMesh only reports a bool; opening the file ourselves first tells a missing or
     // unreadable file apart from one whose content OpenMesh rejects.
     if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
-    if (auto message = opt_detail::implausible_declared_counts(path, extension)) return make_error(ErrorCode::parse, *message);
-    OpenMeshTriangles mesh;
-    bool read = false;
-    try {
-        read = OpenMesh::IO::read_mesh(mesh, path);
-    } catch (const std::bad_alloc&) {
-        return make_error(ErrorCode::io, path + ": not enough memory to read the file");
+    SurfaceArrays arrays;
+    // An ASCII OFF is read here (ascii_off.h); the other formats, and a binary OFF, by OpenMesh.
+    opt_detail::AsciiOff off;
+    if (extension == ".off") off = opt_detail::read_ascii_off(path);
+    if (off.problem) return make_error(ErrorCode::parse, *off.problem);
+    if (extension == ".off" && !off.binary) {
+        arrays.points = std::move(off.points);
+        arrays.triangles = std::move(off.triangles);
+    } else {
+        auto read = read_with_openmesh(path, extension);
+        if (!read.ok()) return read.error();
+        arrays = std::move(read.value());
     }
-    if (!read && extension == ".off") {
-        // OpenMesh 9 wants the OFF header on the first line; CGAL's tools write a block of comment
-        // lines before it (sphere966.off, the *-shuffled.off files of libcgal-demo). An ASCII OFF
-        // without its comment and blank lines is read again.
-        if (auto text = ascii_off_without_comments(path)) {
-            std::istringstream in(*text);
-            OpenMesh::IO::Options options;
-            try {
-                read = OpenMesh::IO::read_mesh(mesh, in, ".off", options);
-            } catch (const std::bad_alloc&) {
-                return make_error(ErrorCode::io, path + ": not enough memory to read the file");
-            }
-        }
-    }
-    if (!read) return make_error(ErrorCode::parse, path + ": OpenMesh could not read the file as " + extension.substr(1));
-
-    // TriMesh has split polygons into triangle fans while reading.
-    std::vector<Vec3> points;
-    points.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) {
-        const auto& p = mesh.point(v);
-        points.push_back({p[0], p[1], p[2]});
-        if (!is_finite(points.back()))
-            return make_error(ErrorCode::parse, path + ": vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
-    }
-    std::vector<std::array<std::int32_t, 3>> triangles;
-    triangles.reserve(mesh.n_faces());
-    for (auto f : mesh.faces()) {
-        std::array<std::int32_t, 3> t{};
-        int i = 0;
-        for (auto v : f.vertices()) {
-            if (i == 3) break;
-            t[static_cast<std::size_t>(i++)] = v.idx();
-        }
-        if (i == 3) triangles.push_back(t);
-    }
-    if (triangles.empty()) return make_error(ErrorCode::parse, path + ": the file holds no triangles");
-    return TriangleSurface(std::make_unique<Impl>(std::move(points), std::move(triangles)));
+    for (std::size_t v = 0; v < arrays.points.size(); ++v)
+        if (!is_finite(arrays.points[v]))
+            return make_error(ErrorCode::parse, path + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+    if (arrays.triangles.empty()) return make_error(ErrorCode::parse, path + ": the file holds no triangles");
+    return TriangleSurface(std::make_unique<Impl>(std::move(arrays.points), std::move(arrays.triangles)));
 }
 
 TriangleSurface TriangleSurface::from_boundary(const HexMesh& mesh) {

@@ -255,12 +255,56 @@ TEST(TriangleSurface, ReadRefusesCountsTheFileCannotHoldNamingTheLine) {
     auto g = TriangleSurface::read(negative.string());
     ASSERT_FALSE(g.ok());
     EXPECT_NE(g.error().message.find("line 2 declares 3 vertices and -14 faces: a count cannot be negative"), std::string::npos) << g.error().message;
+    // Missing counts: OpenMesh reserved whatever its uninitialised counts held (4.7 GB for
+    // "OFF" alone, found by fuzz/surface_fuzz.cpp).
+    const auto bare = temp_path("bare.off");
+    write_file(bare, "OFF");
+    auto h = TriangleSurface::read(bare.string());
+    ASSERT_FALSE(h.ok());
+    EXPECT_NE(h.error().message.find(bare.string() + ": line 1: the file ends before the vertex and face counts"), std::string::npos) << h.error().message;
+    const auto half = temp_path("half.off");
+    write_file(half, "OFF\n# counts\n3\n" + tail);
+    auto k = TriangleSurface::read(half.string());
+    ASSERT_FALSE(k.ok());
+    EXPECT_NE(k.error().message.find(half.string() + ": line 3: expected the vertex and face counts of the OFF header, got '3'"), std::string::npos)
+        << k.error().message;
+    // "OFF" inside the first word is no header (OpenMesh read garbage counts after such a line);
+    // the line is shown with its unprintable bytes as '?'.
+    const auto inside = temp_path("inside.off");
+    write_file(inside, std::string("\0elemen[\t0OFF 0 ?3\t0", 20));
+    auto m = TriangleSurface::read(inside.string());
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().message.find(inside.string() + ": line 1: expected an OFF header (OFF, COFF, NOFF, STOFF...; nOFF and 4OFF are not "
+                                                         "read), got '?elemen[?0OFF 0 ?3?0'"),
+              std::string::npos)
+        << m.error().message;
+    // The counts on the header's line (OpenMesh lost them), and faces with colours after their corners.
+    const auto colours = temp_path("colours.off");
+    write_file(colours, "COFF 4 2 0\n0 0 0 255 0 0\n1 0 0 255 0 0\n1 1 0 255 0 0\n0 1 0 255 0 0\n3 0 1 2 0.5 0.5 0.5\n3 0 2 3 1 1 1\n");
+    auto n = TriangleSurface::read(colours.string());
+    ASSERT_TRUE(n.ok()) << n.error().message;
+    EXPECT_EQ(n.value().triangles().size(), 2u);
+    EXPECT_NEAR(n.value().area(), 1.0, 1e-12);
+    // A file that ends before its faces, and a face naming a vertex it does not have.
+    const auto short_file = temp_path("short.off");
+    write_file(short_file, "OFF\n3 2 0\n" + tail);
+    auto q = TriangleSurface::read(short_file.string());
+    ASSERT_FALSE(q.ok());
+    EXPECT_NE(q.error().message.find(short_file.string() + ": the file ends after 4 of the 3 vertices and 2 faces its header declares (line 2)"),
+              std::string::npos)
+        << q.error().message;
+    const auto beyond = temp_path("beyond.off");
+    write_file(beyond, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n");
+    auto r = TriangleSurface::read(beyond.string());
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find(beyond.string() + ": line 6: face 0: corner 2 is not one of the 3 vertex indices"), std::string::npos)
+        << r.error().message;
     // A face declaring more corners than its line holds: OpenMesh reserved 4 * 10^10 of them.
     const auto corners = temp_path("corners.off");
     write_file(corners, "OFF\n3 1 0\n0 0 0\n# a comment\n1 0 0\n0 1 0\n39999999999 0 1 2\n");
     auto f = TriangleSurface::read(corners.string());
     ASSERT_FALSE(f.ok());
-    EXPECT_NE(f.error().message.find(corners.string() + ": line 7: face 0 declares 39999999999 corners"), std::string::npos) << f.error().message;
+    EXPECT_NE(f.error().message.find(corners.string() + ": line 7: face 0 needs a corner count of at least 3 and that many vertex indices, got '39999999999 0 1 2'"), std::string::npos) << f.error().message;
     // Counts the file can hold are read as before: exactly one triangle's worth, no final newline.
     const auto exact = temp_path("exact.off");
     write_file(exact, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2");
@@ -313,7 +357,7 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
     };
     const std::vector<Broken> cases = {
         {"ply\nformat ascii 1.0\nelem\xe7nt vertex 3\nproperty float x\nproperty float y\nproperty float z\n" + face + "end_header\n",
-         "line 3 of the PLY header: unknown keyword 'elem\xe7nt'"},
+         "line 3 of the PLY header: unknown keyword 'elem?nt'"},
         {"ply\nformat ascii 1.property float x\n" + face + "end_header\n", "line 2 of the PLY header: expected 'format"},
         {"ply\nformat ascii 1.0\n" + vertex + face + "end_he", "the PLY header: unknown keyword 'end_he0'"},
         {"ply\nformat ascii 1.0\n" + vertex + "element face,1\nproperty list uchar int vertex_indices\nend_header\n",
@@ -340,6 +384,40 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
     auto s = TriangleSurface::read(good.string());
     ASSERT_TRUE(s.ok()) << s.error().message;
     EXPECT_EQ(s.value().triangles().size(), 1u);
+}
+
+TEST(TriangleSurface, ReadRefusesAnObjFaceWhoseCornersAreNotVerticesNamingTheLine) {
+    // OpenMesh 9 failed an assertion (abort) on the first, found by fuzz/surface_fuzz.cpp.
+    const std::string vertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    struct Broken {
+        std::string text;
+        std::string expected;
+    };
+    const std::vector<Broken> cases = {
+        {vertices + "f /=/ 1 2\n", "line 4: face corner '/=/' is not a reference to the 3 vertices"},
+        {vertices + "f 1 2 4\n", "line 4: face corner '4' is not a reference"},
+        {vertices + "f 1 2 0\n", "face corner '0'"},
+        {vertices + "f 1 2 -4\n", "face corner '-4'"},
+        {vertices + "f 1/1 2/1 3/1\n", "face corner '1/1' is not a reference to the 3 vertices (and 0 texture coordinates"},
+        {vertices + "f 1//2 2 3\n", "face corner '1//2'"},
+        {vertices + "f 1/// 2 3\n", "face corner '1///'"},
+        {"f 1 2 3\n" + vertices, "line 1: face corner '1'"},
+        {vertices + "f 1 2\n", "line 4: a face of 2 corners"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const auto path = temp_path("broken" + std::to_string(i) + ".obj");
+        write_file(path, cases[i].text);
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_FALSE(s.ok()) << i;
+        EXPECT_NE(s.error().message.find(path.string() + ": "), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find(cases[i].expected), std::string::npos) << s.error().message;
+    }
+    // Every corner form, relative indices and a trailing comment read.
+    const auto good = temp_path("forms.obj");
+    write_file(good, "# forms\n" + vertices + "v 0 0 1\nvt 0 0\nvn 0 0 1\nf 1 3 2 # a comment\nf 1/1 2/1 4/1\nf 1//1 4//1 3//1\nf -3/-1/-1 -2/1/1 -1\n");
+    auto s = TriangleSurface::read(good.string());
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s.value().triangles().size(), 4u);
 }
 
 TEST(TriangleSurface, FromBoundaryOfOneHex) {

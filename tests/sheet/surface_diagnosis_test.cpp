@@ -721,34 +721,46 @@ TEST_F(SurfaceDiagnosisFiles, GarbageIsRefusedWithoutCrashing) {
     EXPECT_EQ(declared_face_count(write("long.obj", "v" + std::string(3 << 20, ' '))), std::nullopt);
 }
 
-// What the pipeline sees: OpenMesh (through TriangleSurface::read) keeps a face it cannot add by
-// giving it copies of its vertices; welding brings the real topology back.
-TEST_F(SurfaceDiagnosisFiles, DiagnosisOfWhatOpenMeshReads) {
+// What the pipeline sees. An ASCII OFF is read by TriangleSurface::read itself, with the file's
+// connectivity. OpenMesh (the other formats) keeps a face it cannot add by giving it copies of its
+// vertices; welding brings the real topology back, so the diagnosis is the same.
+TEST_F(SurfaceDiagnosisFiles, DiagnosisOfWhatTheReadersRead) {
     // The cube of triangles with triangle 5 reversed, and a third triangle on edge 0-2.
     Soup s = cube();
     std::swap(s.triangles[5][1], s.triangles[5][2]);
     s.points.push_back({0.5, 0.5, -1});
     s.triangles.push_back({0, 2, 8});
     std::string off = "OFF\n" + std::to_string(s.points.size()) + " " + std::to_string(s.triangles.size()) + " 0\n";
-    for (const Vec3& p : s.points) off += std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
-    for (auto t : s.triangles) off += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
-    const std::string path = write("broken.off", off);
-
-    auto surface = TriangleSurface::read(path);
-    ASSERT_TRUE(surface) << surface.error().message;
-    EXPECT_EQ(declared_face_count(path), s.triangles.size());
-    EXPECT_EQ(surface->triangles().size(), s.triangles.size());  // OpenMesh 9 dropped nothing...
-    EXPECT_GT(surface->points().size(), s.points.size());        // ...it detached faces instead
-
-    const SurfaceDiagnosis d = diagnose_surface(surface->points(), surface->triangles());
+    std::string obj;
+    for (const Vec3& p : s.points) {
+        const std::string xyz = std::to_string(p.x) + " " + std::to_string(p.y) + " " + std::to_string(p.z) + "\n";
+        off += xyz;
+        obj += "v " + xyz;
+    }
+    for (auto t : s.triangles) {
+        off += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+        obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
+    }
     const SurfaceDiagnosis expected = s.diagnose();
-    EXPECT_EQ(d.inconsistent_edges, expected.inconsistent_edges);
-    EXPECT_EQ(d.non_manifold_edges, expected.non_manifold_edges);
-    EXPECT_EQ(d.non_manifold_edges, 1u);
-    EXPECT_EQ(d.boundary_edges, expected.boundary_edges);
-    EXPECT_EQ(d.components, 1u);
-    EXPECT_EQ(d.self_intersecting_pairs, expected.self_intersecting_pairs);
-    EXPECT_GT(d.coincident_vertices, 0u);
+    for (const std::string path : {write("broken.off", off), write("broken.obj", obj)}) {
+        const bool openmesh = path.ends_with(".obj");
+        auto surface = TriangleSurface::read(path);
+        ASSERT_TRUE(surface) << surface.error().message;
+        EXPECT_EQ(declared_face_count(path), s.triangles.size()) << path;
+        EXPECT_EQ(surface->triangles().size(), s.triangles.size()) << path;  // OpenMesh 9 dropped nothing...
+        if (openmesh)
+            EXPECT_GT(surface->points().size(), s.points.size()) << path;  // ...it detached faces instead
+        else
+            EXPECT_EQ(surface->points().size(), s.points.size()) << path;
+        const SurfaceDiagnosis d = diagnose_surface(surface->points(), surface->triangles());
+        EXPECT_EQ(d.inconsistent_edges, expected.inconsistent_edges) << path;
+        EXPECT_EQ(d.non_manifold_edges, expected.non_manifold_edges) << path;
+        EXPECT_EQ(d.non_manifold_edges, 1u) << path;
+        EXPECT_EQ(d.boundary_edges, expected.boundary_edges) << path;
+        EXPECT_EQ(d.components, 1u) << path;
+        EXPECT_EQ(d.self_intersecting_pairs, expected.self_intersecting_pairs) << path;
+        EXPECT_EQ(d.coincident_vertices > 0u, openmesh) << path;
+    }
 }
 
 // --- the CGAL sample models ---

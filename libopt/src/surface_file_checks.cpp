@@ -1,6 +1,7 @@
-#include "surface_file_header.h"
+#include "surface_file_checks.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -9,10 +10,10 @@
 namespace hexsheet::opt_detail {
 namespace {
 
-// The fewest bytes one element can take: in ASCII a character and a separator per value, so an
-// OFF vertex takes at least 6 ("0 0 0\n") and a face at least 2 (an empty list, "0\n"); in
-// binary PLY the sizes of the vertex's properties, and a byte for a face (its list's count).
-constexpr std::uintmax_t ascii_vertex = 6, ascii_face = 2, binary_face = 1;
+// The fewest bytes one face can take: in ASCII a character and a separator per value, so at
+// least 2 (an empty list, "0\n"); in binary a byte (its list's count). A vertex takes a
+// character and a separator per property in ASCII, its properties' sizes in binary.
+constexpr std::uintmax_t ascii_face = 2, binary_face = 1;
 
 std::string counts_message(const std::string& path, int line, std::uintmax_t vertices, std::uintmax_t faces, std::uintmax_t size) {
     return path + ": line " + std::to_string(line) + " declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
@@ -24,58 +25,6 @@ bool too_many(std::uintmax_t vertices, std::uintmax_t vertex_bytes, std::uintmax
     const std::uintmax_t room = size + 1;
     if (vertices > room / vertex_bytes || faces > room / face_bytes) return true;
     return vertices * vertex_bytes + faces * face_bytes > room;
-}
-
-// Each face line of an ASCII OFF starts with its number of corners, which OpenMesh reserves before
-// it reads them: a face declaring 4 * 10^10 corners took a minute and most of the memory before
-// std::bad_alloc. A face may not have more corners than its line has room for.
-std::optional<std::string> check_off_faces(const std::string& path, std::ifstream& file, int number, std::intmax_t vertices, std::intmax_t faces) {
-    std::string line;
-    std::intmax_t seen = 0;
-    while (seen < vertices + faces && std::getline(file, line)) {
-        ++number;
-        const std::size_t first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        if (seen++ < vertices) continue;
-        std::istringstream words(line.substr(first));
-        std::intmax_t corners = 0;
-        if (!(words >> corners)) return std::nullopt;  // OpenMesh reports it
-        if (corners < 0 || static_cast<std::uintmax_t>(corners) > (line.size() + 1) / 2)
-            return path + ": line " + std::to_string(number) + ": face " + std::to_string(seen - vertices - 1) + " declares " + std::to_string(corners) +
-                   " corners, more than its line holds";
-    }
-    return std::nullopt;
-}
-
-std::optional<std::string> check_off(const std::string& path, std::ifstream& file, std::uintmax_t size) {
-    std::string line;
-    int number = 0;
-    bool header = false;
-    while (std::getline(file, line)) {
-        ++number;
-        const std::size_t first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        std::istringstream words(line.substr(first));
-        if (!header) {
-            std::string keyword;
-            words >> keyword;
-            // nOFF puts a dimension before the counts; a binary OFF's counts are binary.
-            if (keyword.find("OFF") == std::string::npos || keyword.find('n') != std::string::npos) return std::nullopt;
-            if (line.find("BINARY") != std::string::npos) return std::nullopt;
-            header = true;
-            words >> std::ws;
-            if (words.eof()) continue;  // the counts are on the next line
-        }
-        std::intmax_t vertices = -1, faces = -1;
-        if (!(words >> vertices >> faces)) return std::nullopt;
-        if (vertices < 0 || faces < 0)
-            return path + ": line " + std::to_string(number) + " declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-                   " faces: a count cannot be negative";
-        if (too_many(static_cast<std::uintmax_t>(vertices), ascii_vertex, static_cast<std::uintmax_t>(faces), ascii_face, size))
-            return counts_message(path, number, static_cast<std::uintmax_t>(vertices), static_cast<std::uintmax_t>(faces), size);
-        return check_off_faces(path, file, number, vertices, faces);
-    }
-    return std::nullopt;
 }
 
 // The bytes of a PLY scalar type, 0 for a name PLY does not have.
@@ -116,7 +65,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             std::string kind, version;
             words >> kind >> version;
             if ((kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian") || version != "1.0" || (words >> extra))
-                return refuse("expected 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" + line + "'");
+                return refuse("expected 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" + shown_line(line) + "'");
             ascii = kind == "ascii";
             format = true;
         } else if (keyword == "element") {
@@ -124,7 +73,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             words >> element >> count_text;
             if (element.empty() || count_text.empty() || count_text.find_first_not_of("0123456789") != std::string::npos || count_text.size() > 18 ||
                 (words >> extra))
-                return refuse("expected 'element NAME COUNT', got '" + line + "'");
+                return refuse("expected 'element NAME COUNT', got '" + shown_line(line) + "'");
             const std::uintmax_t count = std::stoull(count_text);
             if (element == "vertex") {
                 vertices = count;
@@ -140,12 +89,12 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                 std::string count_type, item_type;
                 words >> count_type >> item_type >> name;
                 if (ply_type_bytes(count_type) == 0 || ply_type_bytes(item_type) == 0 || name.empty() || (words >> extra))
-                    return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + line + "'");
+                    return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + shown_line(line) + "'");
                 if (element == "vertex") return refuse("a list property of the vertices");
                 if (element == "face") face_list = true;
             } else {
                 words >> name;
-                if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + line + "'");
+                if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + shown_line(line) + "'");
                 if (element == "vertex") {
                     ++vertex_values;
                     vertex_bytes += ply_type_bytes(type);
@@ -160,7 +109,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             if (too_many(vertices, vertex_size, faces, face_size, size)) return counts_message(path, vertex_line, vertices, faces, size);
             return std::nullopt;
         } else {
-            return refuse("unknown keyword '" + keyword + "'");
+            return refuse("unknown keyword '" + shown_line(keyword) + "'");
         }
     }
     return refuse("the file ends before end_header");
@@ -182,17 +131,75 @@ std::optional<std::string> check_stl(const std::string& path, std::ifstream& fil
            std::to_string((size - header) / triangle) + " (84 bytes and 50 per triangle; a truncated file?)";
 }
 
+// One corner of an OBJ face, "v", "v/vt", "v//vn" or "v/vt/vn": indices from 1, or negative
+// counting back from the last one read; each must name an element already read. OpenMesh 9
+// failed an assertion (an abort) on a face line whose corners held no vertex index.
+bool valid_obj_corner(const std::string& corner, const std::intmax_t (&counts)[3]) {
+    std::size_t at = 0;
+    for (int part = 0; part < 3; ++part) {
+        const std::size_t end = std::min(corner.find('/', at), corner.size());
+        const std::string index = corner.substr(at, end - at);
+        if (index.empty()) {
+            if (part == 0) return false;  // the vertex index is required; vt and vn may be left out
+        } else {
+            const std::size_t digits = index[0] == '-' ? 1 : 0;
+            if (index.size() == digits || index.size() > 18 || index.find_first_not_of("0123456789", digits) != std::string::npos) return false;
+            const std::intmax_t value = std::stoll(index);
+            if (value == 0 || value > counts[part] || value < -counts[part]) return false;
+        }
+        if (end == corner.size()) return true;
+        at = end + 1;
+    }
+    return false;  // a fourth part
+}
+
+std::optional<std::string> check_obj(const std::string& path, std::ifstream& file) {
+    std::string line;
+    int number = 0;
+    std::intmax_t counts[3] = {0, 0, 0};  // v, vt, vn read so far
+    while (std::getline(file, line)) {
+        ++number;
+        std::istringstream words(line);
+        std::string keyword, corner;
+        words >> keyword;
+        if (keyword == "v") ++counts[0];
+        else if (keyword == "vt") ++counts[1];
+        else if (keyword == "vn") ++counts[2];
+        else if (keyword == "f") {
+            int corners = 0;
+            while (words >> corner && corner[0] != '#') {
+                if (!valid_obj_corner(corner, counts))
+                    return path + ": line " + std::to_string(number) + ": face corner '" + corner + "' is not a reference to the " +
+                           std::to_string(counts[0]) + " vertices (and " + std::to_string(counts[1]) + " texture coordinates, " +
+                           std::to_string(counts[2]) + " normals) read so far";
+                ++corners;
+            }
+            if (corners < 3) return path + ": line " + std::to_string(number) + ": a face of " + std::to_string(corners) + " corners";
+        }
+    }
+    return std::nullopt;
+}
+
 }  // namespace
 
-std::optional<std::string> implausible_declared_counts(const std::string& path, const std::string& extension) {
-    if (extension != ".off" && extension != ".ply" && extension != ".stl") return std::nullopt;
+std::string shown_line(const std::string& line) {
+    constexpr std::size_t most = 80;
+    std::string shown = line.substr(0, most);
+    for (char& c : shown)
+        if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
+    return line.size() > most ? shown + "..." : shown;
+}
+
+std::optional<std::string> problem_before_reading(const std::string& path, const std::string& extension) {
+    if (extension != ".ply" && extension != ".stl" && extension != ".obj") return std::nullopt;
     std::error_code error;
     const std::uintmax_t size = std::filesystem::file_size(path, error);
     if (error) return std::nullopt;
     std::ifstream file(path, std::ios::binary);
     if (!file) return std::nullopt;
     if (extension == ".stl") return check_stl(path, file, size);
-    return extension == ".off" ? check_off(path, file, size) : check_ply(path, file, size);
+    if (extension == ".obj") return check_obj(path, file);
+    return check_ply(path, file, size);
 }
 
 }  // namespace hexsheet::opt_detail
