@@ -12,11 +12,11 @@ foreach(reader vtk_legacy vtu gmsh medit ovm)
 endforeach()
 
 # The triangle-surface readers live in libopt, whose optimiser the fuzz build leaves out: the
-# target compiles the two reading sources itself.
+# target compiles the reading sources itself.
 find_package(OpenMesh REQUIRED)
 find_package(CGAL REQUIRED)
 add_executable(surface_fuzz surface_fuzz.cpp ${PROJECT_SOURCE_DIR}/libopt/src/triangle_surface.cpp
-  ${PROJECT_SOURCE_DIR}/libopt/src/surface_file_checks.cpp)
+  ${PROJECT_SOURCE_DIR}/libopt/src/surface_file_checks.cpp ${PROJECT_SOURCE_DIR}/libopt/src/ascii_off.cpp)
 target_link_libraries(surface_fuzz PRIVATE hexsheet::hex OpenMeshCore CGAL::CGAL)
 target_include_directories(surface_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/libopt/include ${PROJECT_SOURCE_DIR}/libopt/src)
 target_link_options(surface_fuzz PRIVATE -fsanitize=fuzzer)

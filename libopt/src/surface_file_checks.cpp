@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace hexsheet::opt_detail {
 namespace {
@@ -39,12 +40,42 @@ std::uintmax_t ply_type_bytes(const std::string& type) {
 // OpenMesh 9's PLY reader crashes (SIGSEGV) or loops for ever on some broken headers (a keyword
 // with a typo, no end_header), so the header is checked line by line first, against the PLY
 // format, and a broken one is refused naming the line.
+// An element of a PLY header: its name, count, and where the first list property of its lines
+// is (the number of scalar properties before it; -1 for none).
+struct PlyElement {
+    std::string name;
+    std::uintmax_t count = 0;
+    int scalars = 0, list_at = -1;
+};
+
+// Each face line of an ASCII PLY body holds its list's length, which OpenMesh reserves before it
+// reads the list: 3444444444 corners took 2 GB at once (found by fuzz/surface_fuzz.cpp). A face
+// may not have more corners than its line has room for.
+std::optional<std::string> check_ply_ascii_faces(const std::string& path, std::ifstream& file, int number, const std::vector<PlyElement>& elements) {
+    std::string line, word;
+    for (const PlyElement& element : elements)
+        for (std::uintmax_t i = 0; i < element.count; ++i) {
+            if (!std::getline(file, line)) return std::nullopt;  // a short body: OpenMesh says so
+            ++number;
+            if (element.name != "face" || element.list_at < 0) continue;
+            std::istringstream words(line);
+            for (int k = 0; k < element.list_at; ++k) words >> word;
+            std::intmax_t corners = 0;
+            if (!(words >> corners)) continue;
+            if (corners < 0 || static_cast<std::uintmax_t>(corners) > (line.size() + 1) / 2)
+                return path + ": line " + std::to_string(number) + ": face " + std::to_string(i) + " declares " + std::to_string(corners) +
+                       " corners, more than its line holds";
+        }
+    return std::nullopt;
+}
+
 std::optional<std::string> check_ply(const std::string& path, std::ifstream& file, std::uintmax_t size) {
     std::string line;
     int number = 0, vertex_line = 0;
     bool ascii = true, format = false, face_list = false;
     std::uintmax_t vertices = 0, faces = 0, vertex_bytes = 0, vertex_values = 0;
     std::string element;
+    std::vector<PlyElement> elements;
     auto refuse = [&](const std::string& why) { return path + ": line " + std::to_string(number) + " of the PLY header: " + why; };
     // A header is short; a file without end_header in its first 64 KiB has none.
     std::uintmax_t read = 0;
@@ -75,6 +106,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                 (words >> extra))
                 return refuse("expected 'element NAME COUNT', got '" + shown_line(line) + "'");
             const std::uintmax_t count = std::stoull(count_text);
+            elements.push_back({element, count});
             if (element == "vertex") {
                 vertices = count;
                 vertex_line = number;
@@ -92,9 +124,11 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                     return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + shown_line(line) + "'");
                 if (element == "vertex") return refuse("a list property of the vertices");
                 if (element == "face") face_list = true;
+                if (elements.back().list_at < 0) elements.back().list_at = elements.back().scalars;
             } else {
                 words >> name;
                 if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + shown_line(line) + "'");
+                ++elements.back().scalars;
                 if (element == "vertex") {
                     ++vertex_values;
                     vertex_bytes += ply_type_bytes(type);
@@ -107,7 +141,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             const std::uintmax_t vertex_size = std::max<std::uintmax_t>(ascii ? 2 * vertex_values : vertex_bytes, 1);
             const std::uintmax_t face_size = ascii ? ascii_face : binary_face;
             if (too_many(vertices, vertex_size, faces, face_size, size)) return counts_message(path, vertex_line, vertices, faces, size);
-            return std::nullopt;
+            return ascii ? check_ply_ascii_faces(path, file, number, elements) : std::nullopt;
         } else {
             return refuse("unknown keyword '" + shown_line(keyword) + "'");
         }

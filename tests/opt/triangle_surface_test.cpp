@@ -373,6 +373,13 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
         EXPECT_NE(s.error().message.find(path.string() + ": "), std::string::npos) << s.error().message;
         EXPECT_NE(s.error().message.find(cases[i].expected), std::string::npos) << s.error().message;
     }
+    // A face list longer than its line: OpenMesh reserved 3444444444 corners (2 GB at once).
+    const auto long_list = temp_path("long_list.ply");
+    write_file(long_list, "ply\nformat ascii 1.0\n" + vertex + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3444444444 0 1 2\n");
+    auto l = TriangleSurface::read(long_list.string());
+    ASSERT_FALSE(l.ok());
+    EXPECT_NE(l.error().message.find(long_list.string() + ": line 13: face 0 declares 3444444444 corners, more than its line holds"), std::string::npos)
+        << l.error().message;
     const auto cut = temp_path("cut.ply");
     write_file(cut, "ply\nformat ascii 1.0\n" + vertex);
     auto c = TriangleSurface::read(cut.string());
