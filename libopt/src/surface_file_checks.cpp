@@ -40,31 +40,49 @@ std::uintmax_t ply_type_bytes(const std::string& type) {
 // OpenMesh 9's PLY reader crashes (SIGSEGV) or loops for ever on some broken headers (a keyword
 // with a typo, no end_header), so the header is checked line by line first, against the PLY
 // format, and a broken one is refused naming the line.
-// An element of a PLY header: its name, count, and where the first list property of its lines
-// is (the number of scalar properties before it; -1 for none).
+// An element of a PLY header: its name, count, and its properties in order (true: a list).
 struct PlyElement {
     std::string name;
     std::uintmax_t count = 0;
-    int scalars = 0, list_at = -1;
+    std::vector<bool> lists;
 };
 
-// Each face line of an ASCII PLY body holds its list's length, which OpenMesh reserves before it
-// reads the list: 3444444444 corners took 2 GB at once (found by fuzz/surface_fuzz.cpp). A face
-// may not have more corners than its line has room for.
-std::optional<std::string> check_ply_ascii_faces(const std::string& path, std::ifstream& file, int number, const std::vector<PlyElement>& elements) {
-    std::string line, word;
+// OpenMesh reads an ASCII PLY body as a stream of words without checking them, so one line with a
+// word too many or too few shifts every element after it, and a list's length is reserved before
+// its items are read (3444444444 corners: 2 GB at once; both found by fuzz/surface_fuzz.cpp).
+// Each line must hold exactly its element's properties: a number for a scalar, a length and that
+// many integers for a list, the face's vertex indices in range.
+std::optional<std::string> check_ply_ascii_body(const std::string& path, std::ifstream& file, int number, const std::vector<PlyElement>& elements,
+                                                std::uintmax_t vertices) {
+    std::string line;
     for (const PlyElement& element : elements)
         for (std::uintmax_t i = 0; i < element.count; ++i) {
             if (!std::getline(file, line)) return std::nullopt;  // a short body: OpenMesh says so
             ++number;
-            if (element.name != "face" || element.list_at < 0) continue;
+            auto refuse = [&](const std::string& why) {
+                return path + ": line " + std::to_string(number) + ": " + element.name + " " + std::to_string(i) + " " + why + ", in '" +
+                       shown_line(line) + "'";
+            };
             std::istringstream words(line);
-            for (int k = 0; k < element.list_at; ++k) words >> word;
-            std::intmax_t corners = 0;
-            if (!(words >> corners)) continue;
-            if (corners < 0 || static_cast<std::uintmax_t>(corners) > (line.size() + 1) / 2)
-                return path + ": line " + std::to_string(number) + ": face " + std::to_string(i) + " declares " + std::to_string(corners) +
-                       " corners, more than its line holds";
+            double value = 0;
+            std::intmax_t length = 0, item = 0;
+            bool first_list = true;
+            for (bool list : element.lists) {
+                if (!list) {
+                    if (!(words >> value)) return refuse("needs a number for each of its properties");
+                    continue;
+                }
+                if (!(words >> length) || length < 0 || static_cast<std::uintmax_t>(length) > (line.size() + 1) / 2)
+                    return refuse("needs a list length its line can hold");
+                const bool corners = element.name == "face" && first_list;
+                first_list = false;
+                for (std::intmax_t k = 0; k < length; ++k)
+                    if (!(words >> item) || (corners && (item < 0 || static_cast<std::uintmax_t>(item) >= vertices)))
+                        return refuse(corners ? "needs " + std::to_string(length) + " vertex indices under " + std::to_string(vertices)
+                                              : "needs " + std::to_string(length) + " integers in its list");
+            }
+            std::string extra;
+            if (words >> extra) return refuse("has more words than its properties");
         }
     return std::nullopt;
 }
@@ -124,11 +142,11 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                     return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + shown_line(line) + "'");
                 if (element == "vertex") return refuse("a list property of the vertices");
                 if (element == "face") face_list = true;
-                if (elements.back().list_at < 0) elements.back().list_at = elements.back().scalars;
+                elements.back().lists.push_back(true);
             } else {
                 words >> name;
                 if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + shown_line(line) + "'");
-                ++elements.back().scalars;
+                elements.back().lists.push_back(false);
                 if (element == "vertex") {
                     ++vertex_values;
                     vertex_bytes += ply_type_bytes(type);
@@ -141,7 +159,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             const std::uintmax_t vertex_size = std::max<std::uintmax_t>(ascii ? 2 * vertex_values : vertex_bytes, 1);
             const std::uintmax_t face_size = ascii ? ascii_face : binary_face;
             if (too_many(vertices, vertex_size, faces, face_size, size)) return counts_message(path, vertex_line, vertices, faces, size);
-            return ascii ? check_ply_ascii_faces(path, file, number, elements) : std::nullopt;
+            return ascii ? check_ply_ascii_body(path, file, number, elements, vertices) : std::nullopt;
         } else {
             return refuse("unknown keyword '" + shown_line(keyword) + "'");
         }

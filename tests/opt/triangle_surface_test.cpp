@@ -378,8 +378,15 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
     write_file(long_list, "ply\nformat ascii 1.0\n" + vertex + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3444444444 0 1 2\n");
     auto l = TriangleSurface::read(long_list.string());
     ASSERT_FALSE(l.ok());
-    EXPECT_NE(l.error().message.find(long_list.string() + ": line 13: face 0 declares 3444444444 corners, more than its line holds"), std::string::npos)
+    EXPECT_NE(l.error().message.find(long_list.string() + ": line 13: face 0 needs a list length its line can hold, in '3444444444 0 1 2'"), std::string::npos)
         << l.error().message;
+    // A face of no corners followed by more words: OpenMesh read them as the next faces.
+    const auto shifted = temp_path("shifted.ply");
+    write_file(shifted, "ply\nformat ascii 1.0\n" + vertex + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n0 1 3555555553\n");
+    auto t = TriangleSurface::read(shifted.string());
+    ASSERT_FALSE(t.ok());
+    EXPECT_NE(t.error().message.find(shifted.string() + ": line 13: face 0 has more words than its properties, in '0 1 3555555553'"), std::string::npos)
+        << t.error().message;
     const auto cut = temp_path("cut.ply");
     write_file(cut, "ply\nformat ascii 1.0\n" + vertex);
     auto c = TriangleSurface::read(cut.string());
