@@ -46,7 +46,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"notes", r.notes},
         {"size", r.size},
         {"background_hexes", r.background_hexes},
-        {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}}},
+        {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}, {"missed_triangles", r.missed_triangles}}},
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
         {"gap_hexes", r.gap_hexes},
@@ -128,6 +128,7 @@ void register_mesh(CLI::App& app) {
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin, refine_missed = defaults.refine_missed,
+               retry_missed = defaults.retry_missed,
                refine_budget = defaults.refine_budget,
                staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size,
@@ -203,6 +204,12 @@ void register_mesh(CLI::App& app) {
                         "Refine the grid in 27, as --refine-thin does, around the parts of the surface a uniform grid would miss by more "
                         "than this many cells (no cell inside the surface that near: a tail, a finger, an antler's tip; "
                         "experimental; 0: not; not with --background or --keep both)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--retry-missed", options->retry_missed,
+                        "On a uniform grid: when it misses parts of the surface by more than this many cells (as --refine-missed), mesh "
+                        "again with the grid refined there and keep that mesh if it leaves fewer hexes inverted, or as many and is closer "
+                        "to the surface without its minimum falling below the first's and the --quality-floor (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--refine-budget", options->refine_budget,
@@ -286,6 +293,7 @@ void register_mesh(CLI::App& app) {
         so.quality_floor = options->quality_floor;
         so.refine_thin = options->refine_thin;
         so.refine_missed = options->refine_missed;
+        so.retry_missed = options->retry_missed;
         so.refine_budget = options->refine_budget;
         so.loosen_reach = options->loosen_reach;
         so.pin_uncovered = options->pin;

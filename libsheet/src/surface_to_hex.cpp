@@ -29,6 +29,7 @@
 #include "hexsheet/sheet/thin_gaps.h"
 #include "hexsheet/sheet/thin_parts.h"
 #include "stage_clock.h"
+#include "surface_to_hex_once.h"
 #include "volume_correction.h"
 
 namespace hexsheet {
@@ -355,7 +356,7 @@ std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<con
 
 }  // namespace
 
-Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const SurfaceToHexOptions& options) {
+Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& input, const SurfaceToHexOptions& options) {
     const auto t0 = std::chrono::steady_clock::now();
     auto say = [&](const std::string& line) {
         if (options.progress) options.progress(line);
@@ -468,6 +469,8 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& input, const Su
             auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options, banded ? &band : nullptr);
             if (!grid) return grid.error();
             report.size = grid->size;
+            if (options.retry_missed > 0.0 && options.keep == KeepSides::inside)
+                report.missed_triangles = mark_missed_parts(*grid, *surface, winding.value(), options.retry_missed * grid->size, options.threads).thin_samples;
             mesh = std::move(grid->mesh);
             const std::size_t box_cells = static_cast<std::size_t>(grid->nx) * static_cast<std::size_t>(grid->ny) * static_cast<std::size_t>(grid->nz);
             say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +

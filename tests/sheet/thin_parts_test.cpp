@@ -258,9 +258,11 @@ TEST(SurfaceToHex, RefiningWhereTheGridMissesTheSurfaceBringsTheMeshToANeedle) {
     SurfaceToHexOptions options;
     options.size = 0.2;
     options.threads = 1;
+    options.retry_missed = 0.0;
     auto uniform = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     EXPECT_EQ(uniform->report.refined_cells, 0u);
+    EXPECT_EQ(uniform->report.missed_triangles, 0u);  // not sought
     ASSERT_GT(uniform->report.fidelity.surface_to_mesh, 0.5) << "the case needs a needle the uniform grid loses";
     options.refine_missed = 1.5;
     auto refined = surface_to_hex(surface, options);
@@ -272,6 +274,65 @@ TEST(SurfaceToHex, RefiningWhereTheGridMissesTheSurfaceBringsTheMeshToANeedle) {
     EXPECT_EQ(inverted, 0u);
     EXPECT_LT(refined->report.fidelity.surface_to_mesh, 0.5 * uniform->report.fidelity.surface_to_mesh);
     EXPECT_EQ(refined->report.size, uniform->report.size);  // a given size is kept
+}
+
+TEST(SurfaceToHex, WhereTheUniformGridMissesPartsTheRefinedGridsMeshIsKeptWhenBetter) {
+    const TriangleSurface surface = surface_of(ball_with_a_needle());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    options.retry_missed = 1.5;  // the default's reach and more: the needle's far part is missed by more
+    auto retried = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(retried)) << retried.error().message;
+    const SurfaceToHexReport& r = retried->report;
+    EXPECT_GT(r.missed_triangles, 0u);
+    EXPECT_GT(r.refined_cells, 0u) << "the refined run is the one kept";
+    test::expect_valid(retried->mesh, "ball with a needle, retried on a refined grid");
+    EXPECT_EQ(r.quality.inverted, 0u);
+    EXPECT_LT(r.fidelity.surface_to_mesh, 0.5 * uniform->report.fidelity.surface_to_mesh);
+    ASSERT_FALSE(r.notes.empty());
+    EXPECT_NE(r.notes.back().find("the refined grid's mesh is kept"), std::string::npos) << r.notes.back();
+    // The uniform run's time is a stage of its own, and counted in the total.
+    ASSERT_FALSE(r.stages.empty());
+    EXPECT_EQ(r.stages.back().name, "refined retry");
+    double sum = 0.0;
+    for (const StageReport& s : r.stages) sum += s.seconds;
+    EXPECT_LE(sum, r.total_seconds + 1e-9);
+    EXPECT_GT(r.stages.back().seconds, 0.0);
+
+    // A ball alone: nothing is missed, one run.
+    const TriangleSurface ball = surface_of(cases::icosphere(4, 1.0));
+    auto plain = surface_to_hex(ball, options);
+    ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
+    EXPECT_EQ(plain->report.missed_triangles, 0u);
+    EXPECT_EQ(plain->report.refined_cells, 0u);
+    for (const StageReport& s : plain->report.stages) EXPECT_NE(s.name, "refined retry");
+}
+
+TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQuality) {
+    auto report = [](std::size_t inverted, double min_sj, double hausdorff) {
+        SurfaceToHexReport r;
+        r.quality.inverted = inverted;
+        r.quality.min_scaled_jacobian = min_sj;
+        r.fidelity.hausdorff = hausdorff;
+        r.fidelity.diagonal = 1.0;
+        return r;
+    };
+    const double floor = 0.4;
+    // Fewer inverted wins whatever the rest (rotor_small at 30k: 0 uniform, 163 refined).
+    EXPECT_TRUE(missed_retry_is_better(report(3, -0.5, 0.01), report(0, 0.1, 0.05), floor));
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.1, 0.05), report(163, -0.98, 0.02), floor));
+    // As many: closer, with the minimum at the uniform's or the floor (camel: 0.403 -> 0.420, 3.12 -> 1.42 %).
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.403, 0.0312), report(0, 0.420, 0.0142), floor));
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.6, 0.03), report(0, 0.41, 0.02), floor));   // above the floor
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.6, 0.03), report(0, 0.39, 0.02), floor));  // below it and the uniform's
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.1, 0.0417), report(0, 0.299, 0.0343), floor));  // boeing
+    // Farther from the surface: the uniform's (dino: 1.37 -> 1.75 %).
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.321, 0.0137), report(0, 0.35, 0.0175), floor));
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.5, 0.02), report(0, 0.5, 0.02), floor));  // a tie keeps the first
 }
 
 }  // namespace

@@ -167,8 +167,9 @@ void write_ball_and_needle_off(const std::filesystem::path& path) {
 }
 
 TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
-    // Without --refine-missed the mesh stops at the ball, about 1 short of the needle's tip; with
-    // it the grid is refined there (reported in the JSON) and the mesh reaches the needle.
+    // On a uniform grid (no refined retry) the mesh stops at the ball, about 1 short of the
+    // needle's tip; with --refine-missed the grid is refined there (reported in the JSON) and the
+    // mesh reaches the needle. By default the uniform grid's run is retried so (--retry-missed).
     const auto dir = temp_dir();
     write_ball_and_needle_off(dir / "needle.off");
     auto mesh = [&](const std::string& options) {
@@ -179,13 +180,19 @@ TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
         EXPECT_EQ(j.value("inverted", -1), 0);
         return j;
     };
-    const auto uniform = mesh(""), refined = mesh("--refine-missed 1");
-    ASSERT_FALSE(uniform.is_discarded() || refined.is_discarded());
+    const auto uniform = mesh("--retry-missed 0"), refined = mesh("--refine-missed 1"), retried = mesh("");
+    ASSERT_FALSE(uniform.is_discarded() || refined.is_discarded() || retried.is_discarded());
     EXPECT_EQ(uniform["refinement"].value("refined_cells", -1), 0);
+    EXPECT_EQ(uniform["refinement"].value("missed_triangles", -1), 0);
     EXPECT_GT(refined["refinement"].value("refined_cells", -1), 0);
     ASSERT_GT(uniform.value("surface_to_mesh", 0.0), 0.5) << "the case needs a needle the uniform grid loses";
     EXPECT_LT(refined.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
-    EXPECT_NE(run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-missed -1").status, 0);
+    EXPECT_GT(retried["refinement"].value("missed_triangles", -1), 0);
+    EXPECT_GT(retried["refinement"].value("refined_cells", -1), 0);
+    EXPECT_LT(retried.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
+    EXPECT_NE(retried["notes"].dump().find("the refined grid's mesh is kept"), std::string::npos) << retried["notes"].dump();
+    for (const char* bad : {" --refine-missed -1", " --retry-missed -1"})
+        EXPECT_NE(run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "x.vtu").string() + bad).status, 0) << bad;
 }
 
 // A torus around the z axis (tube radius r around the circle of radius R), outward.
@@ -277,14 +284,15 @@ TEST(HexsheetMeshCli, ABowlIsMeshedAcrossItsOpening) {
 
 TEST(HexsheetMeshCli, AMeshLeftInvertedNamesWhatIsWrongWithTheSurface) {
     // libcgal-demo's negative.off: six triangles of an open fan. Its winding number makes a thin
-    // lens the hexes cannot fill; the error says the surface is open.
+    // lens the hexes cannot fill; the error says the surface is open. (The refined retry is off:
+    // refined around the fan's far triangles, the grid gives a valid mesh of a sliver of the lens.)
     const char* dir = std::getenv("HEXSHEET_DATA_DIR");
     const char* home = std::getenv("HOME");
     const std::filesystem::path base = dir ? dir : (home ? std::filesystem::path(home) / ".cache/hexsheet/data" : std::filesystem::path());
     const auto path = base / "data" / "meshes" / "negative.off";
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
     const auto out = temp_dir() / "negative.vtu";
-    CommandResult r = run_stderr("mesh " + path.string() + " -o " + out.string() + " --cells 3000");
+    CommandResult r = run_stderr("mesh " + path.string() + " -o " + out.string() + " --cells 3000 --retry-missed 0");
     ASSERT_EQ(r.status, 1) << r.out;
     EXPECT_NE(r.out.find("are inverted"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("is not ready to mesh (open)"), std::string::npos) << r.out;

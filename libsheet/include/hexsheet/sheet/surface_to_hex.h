@@ -55,6 +55,12 @@ struct SurfaceToHexOptions {
     /// (mark_missed_parts: a tail or an antler's tip thinner than a cell). 0: not. Experimental:
     /// docs/benchmarks.md.
     double refine_missed = 0.0;
+    /// On a uniform grid of its own sizing (no background given, the inside kept, no refinement
+    /// asked for): when the grid misses parts of the surface by more than this many cells
+    /// (mark_missed_parts, as refine_missed), the surface is meshed a second time with
+    /// refine_missed at this value, and that mesh is kept if it is better (missed_retry_is_better);
+    /// a note says which was kept. Only models with such parts pay for the second run. 0: never.
+    double retry_missed = 1.25;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
     /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget
     /// of 1/4 met the contract on fewer models, docs/benchmarks.md).
@@ -170,6 +176,9 @@ struct SurfaceToHexReport {
     std::size_t background_hexes = 0;  ///< hexes of the background built (with grid_band, those in or near the surface)
     std::size_t refined_cells = 0;     ///< grid cells split into 27 at thin parts (refine_thin)
     std::size_t transition_cells = 0;  ///< grid cells graded around them
+    /// Triangles the uniform grid missed by more than retry_missed cells (0 where not sought); the
+    /// report is of the run kept, refined or not.
+    std::size_t missed_triangles = 0;
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t gap_hexes = 0;       ///< hexes moved outside to open thin gaps and tunnels (open_gaps)
@@ -214,5 +223,12 @@ struct SurfaceToHexResult {
 /// not be made manifold. A mesh that stays tangled is not an error: see
 /// report.quality.inverted (the caller decides; the command exits 1).
 Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options = {});
+
+/// Whether the mesh of a grid refined around the parts a uniform grid missed (`refined`) is kept
+/// over the uniform grid's (`uniform`): it leaves fewer hexes inverted, or as many and is closer
+/// to the surface (two-sided Hausdorff distance) with a minimum scaled Jacobian no lower than
+/// the smaller of the uniform mesh's and `quality_floor`. (The refinement is for fidelity: at a
+/// tip that tapers to a point the refined cells are lost too and the mesh comes out worse.)
+bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double quality_floor);
 
 }  // namespace hexsheet

@@ -1,0 +1,74 @@
+// surface_to_hex: the pipeline, run a second time on a grid refined where the first run's
+// uniform grid missed parts of the surface (a tail thinner than a cell), keeping the better mesh.
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <utility>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+#include "hexsheet/sheet/surface_to_hex.h"
+#include "stage_clock.h"
+#include "surface_to_hex_once.h"
+
+namespace hexsheet {
+
+bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double quality_floor) {
+    if (refined.quality.inverted != uniform.quality.inverted) return refined.quality.inverted < uniform.quality.inverted;
+    const double floor = std::min(uniform.quality.min_scaled_jacobian, quality_floor);
+    return refined.fidelity.hausdorff < uniform.fidelity.hausdorff && refined.quality.min_scaled_jacobian >= floor;
+}
+
+Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {
+    const bool uniform = !options.background && options.keep == KeepSides::inside && options.refine_thin <= 0.0 && options.refine_missed <= 0.0;
+    SurfaceToHexOptions first_options = options;
+    if (!uniform) first_options.retry_missed = 0.0;
+    auto first = detail::surface_to_hex_once(surface, first_options);
+    if (!first || first->report.missed_triangles == 0) return first;
+
+    const std::size_t missed = first->report.missed_triangles;
+    const std::string cells = std::to_string(options.retry_missed);
+    if (options.progress)
+        options.progress("retry: " + std::to_string(missed) + " triangles lie more than " + cells +
+                         " cells from every cell inside the uniform grid: meshing again with the grid refined around them");
+#if defined(__GLIBC__)
+    // The first run's freed memory goes back to the system before the second run's peak: else the
+    // process's peak counts it twice.
+    malloc_trim(0);
+#endif
+    const detail::StageClock clock("refined retry");
+    SurfaceToHexOptions again = options;
+    again.refine_missed = options.retry_missed;
+    again.retry_missed = 0.0;
+    auto second = detail::surface_to_hex_once(surface, again);
+    const std::string what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell inside the uniform grid";
+    if (!second) {
+        first->report.notes.push_back(what + "; meshing again with the grid refined around them failed (" + second.error().message +
+                                      "): the uniform grid's mesh is kept");
+        first->report.stages.push_back(clock.finish("failed"));
+        first->report.total_seconds += first->report.stages.back().seconds;
+        return first;
+    }
+    const bool keep_refined = missed_retry_is_better(first->report, second->report, options.quality_floor);
+    SurfaceToHexResult& kept = keep_refined ? *second : *first;
+    const SurfaceToHexReport& other = keep_refined ? first->report : second->report;
+    auto summary = [](const SurfaceToHexReport& r) {
+        return std::to_string(r.quality.inverted) + " inverted, min scaled Jacobian " + std::to_string(r.quality.min_scaled_jacobian) +
+               ", Hausdorff " + std::to_string(100.0 * r.fidelity.hausdorff_relative()) + " % of the diagonal";
+    };
+    kept.report.missed_triangles = missed;
+    kept.report.notes.push_back(what + ": the grid refined around them gave " + summary(second->report) + "; the uniform grid " +
+                                summary(first->report) + ": the " + (keep_refined ? "refined" : "uniform") + " grid's mesh is kept");
+    // The other run's time, as a stage of its own, so the stages still add up to the total.
+    StageReport stage = clock.finish(std::string("the ") + (keep_refined ? "uniform" : "refined") + " grid's run, not kept");
+    stage.seconds = other.total_seconds;
+    kept.report.stages.push_back(std::move(stage));
+    kept.report.total_seconds += other.total_seconds;
+    kept.report.peak_rss_bytes = std::max(kept.report.peak_rss_bytes, other.peak_rss_bytes);
+    if (options.progress) options.progress(std::string("retry: the ") + (keep_refined ? "refined" : "uniform") + " grid's mesh is kept");
+    return std::move(kept);
+}
+
+}  // namespace hexsheet

@@ -1,0 +1,13 @@
+// One run of the surface -> hex pipeline, grid to measured mesh (surface_to_hex.cpp).
+// surface_to_hex (missed_parts_retry.cpp) makes one or two of these.
+#pragma once
+
+#include "hexsheet/sheet/surface_to_hex.h"
+
+namespace hexsheet::detail {
+
+/// The pipeline once, with the options as given; report.missed_triangles counts the triangles a
+/// uniform grid of its own misses by more than options.retry_missed cells, where sought.
+Result<SurfaceToHexResult> surface_to_hex_once(const TriangleSurface& surface, const SurfaceToHexOptions& options);
+
+}  // namespace hexsheet::detail
