@@ -40,12 +40,104 @@ std::uintmax_t ply_type_bytes(const std::string& type) {
 // OpenMesh 9's PLY reader crashes (SIGSEGV) or loops for ever on some broken headers (a keyword
 // with a typo, no end_header), so the header is checked line by line first, against the PLY
 // format, and a broken one is refused naming the line.
-// An element of a PLY header: its name, count, and its properties in order (true: a list).
+// A property of a PLY element: a scalar of `type`, or a list whose length is a `count_type`
+// followed by that many items of `item_type`.
+struct PlyProperty {
+    bool list = false;
+    std::string type;  ///< the scalar's, or the list items'
+    std::string count_type;
+};
+
+// An element of a PLY header: its name, count, and its properties in order.
 struct PlyElement {
     std::string name;
     std::uintmax_t count = 0;
-    std::vector<bool> lists;
+    std::vector<PlyProperty> properties;
 };
+
+bool ply_integer_type(const std::string& type) {
+    return type != "float" && type != "float32" && type != "double" && type != "float64";
+}
+
+bool ply_signed_type(const std::string& type) {
+    return type == "char" || type == "int8" || type == "short" || type == "int16" || type == "int" || type == "int32";
+}
+
+// An integer of a binary PLY body, of `type` (an integer type), in the file's byte order.
+std::intmax_t ply_integer(const unsigned char* bytes, const std::string& type, bool big_endian) {
+    const std::uintmax_t n = ply_type_bytes(type);
+    std::uintmax_t value = 0;
+    for (std::uintmax_t k = 0; k < n; ++k) value |= static_cast<std::uintmax_t>(bytes[big_endian ? n - 1 - k : k]) << (8 * k);
+    if (ply_signed_type(type) && (value >> (8 * n - 1)) != 0) return static_cast<std::intmax_t>(value) - (std::intmax_t{1} << (8 * n - 1)) * 2;
+    return static_cast<std::intmax_t>(value);
+}
+
+// OpenMesh reads a binary PLY's list length and loops (and reserves) that many items without
+// checking it against the file: a face of 2,000,000,000 corners took 8 GB and 35 s before
+// OpenMesh gave up, one of -5 corners (read as 2^64 - 5) ran out of memory. The body is walked
+// by the header's properties: each list's length must fit the bytes left, the face's corners
+// must name vertices, and the body must not end early.
+std::optional<std::string> check_ply_binary_body(const std::string& path, std::ifstream& file, const std::vector<PlyElement>& elements,
+                                                 std::uintmax_t vertices, bool big_endian, std::uintmax_t size) {
+    const std::streamoff start = file.tellg();
+    if (start < 0) return std::nullopt;
+    std::uintmax_t at = static_cast<std::uintmax_t>(start);  // byte offset in the file
+    std::vector<unsigned char> buffer;
+    // The next n bytes, into `buffer`; false where the file ends first.
+    auto take = [&](std::uintmax_t n) {
+        if (n > size - at) return false;
+        buffer.resize(static_cast<std::size_t>(n));
+        if (n > 0 && !file.read(reinterpret_cast<char*>(buffer.data()), static_cast<std::streamsize>(n))) return false;
+        at += n;
+        return true;
+    };
+    for (const PlyElement& element : elements) {
+        const bool has_list = std::any_of(element.properties.begin(), element.properties.end(), [](const PlyProperty& p) { return p.list; });
+        if (!has_list) {
+            // Fixed-size records: the element's bytes at once.
+            std::uintmax_t record = 0;
+            for (const PlyProperty& p : element.properties) record += ply_type_bytes(p.type);
+            if (record > 0 && element.count > (size - at) / record)
+                return path + ": the binary body ends within its " + std::to_string(element.count) + " " + element.name + " records (" +
+                       std::to_string(record) + " bytes each, " + std::to_string(size - at) + " bytes left at byte " + std::to_string(at) + ")";
+            at += element.count * record;
+            file.seekg(static_cast<std::streamoff>(at));
+            continue;
+        }
+        for (std::uintmax_t i = 0; i < element.count; ++i) {
+            const std::uintmax_t record_at = at;
+            auto refuse = [&](const std::string& why) {
+                return path + ": " + element.name + " " + std::to_string(i) + " (at byte " + std::to_string(record_at) + " of the file) " + why;
+            };
+            bool first_list = true;
+            for (const PlyProperty& p : element.properties) {
+                if (!p.list) {
+                    if (!take(ply_type_bytes(p.type))) return refuse("is cut off by the end of the file");
+                    continue;
+                }
+                if (!take(ply_type_bytes(p.count_type))) return refuse("is cut off by the end of the file");
+                if (!ply_integer_type(p.count_type)) return refuse("has a list length of floating-point type " + p.count_type);
+                const std::intmax_t length = ply_integer(buffer.data(), p.count_type, big_endian);
+                const std::uintmax_t item = ply_type_bytes(p.type);
+                if (length < 0) return refuse("declares a negative list length (" + std::to_string(length) + ")");
+                if (static_cast<std::uintmax_t>(length) > (size - at) / item)
+                    return refuse("declares a list of " + std::to_string(length) + " items, more than the " + std::to_string(size - at) +
+                                  " bytes left in the file hold");
+                if (!take(static_cast<std::uintmax_t>(length) * item)) return refuse("is cut off by the end of the file");
+                const bool corners = element.name == "face" && first_list && ply_integer_type(p.type);
+                first_list = false;
+                for (std::intmax_t k = 0; corners && k < length; ++k) {
+                    const std::intmax_t index = ply_integer(buffer.data() + static_cast<std::uintmax_t>(k) * item, p.type, big_endian);
+                    if (index < 0 || static_cast<std::uintmax_t>(index) >= vertices)
+                        return refuse("names vertex " + std::to_string(index) + ", not one of the " + std::to_string(vertices) + " vertices");
+                }
+            }
+        }
+    }
+    file.clear();
+    file.seekg(start);
+    return std::nullopt;
+}
 
 // OpenMesh reads an ASCII PLY body as a stream of words without checking them, so one line with a
 // word too many or too few shifts every element after it, and a list's length is reserved before
@@ -67,8 +159,8 @@ std::optional<std::string> check_ply_ascii_body(const std::string& path, std::if
             double value = 0;
             std::intmax_t length = 0, item = 0;
             bool first_list = true;
-            for (bool list : element.lists) {
-                if (!list) {
+            for (const PlyProperty& property : element.properties) {
+                if (!property.list) {
                     if (!(words >> value)) return refuse("needs a number for each of its properties");
                     continue;
                 }
@@ -90,7 +182,7 @@ std::optional<std::string> check_ply_ascii_body(const std::string& path, std::if
 std::optional<std::string> check_ply(const std::string& path, std::ifstream& file, std::uintmax_t size) {
     std::string line;
     int number = 0, vertex_line = 0;
-    bool ascii = true, format = false, face_list = false;
+    bool ascii = true, big_endian = false, format = false, face_list = false;
     std::uintmax_t vertices = 0, faces = 0, vertex_bytes = 0, vertex_values = 0;
     std::string element;
     std::vector<PlyElement> elements;
@@ -116,6 +208,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             if ((kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian") || version != "1.0" || (words >> extra))
                 return refuse("expected 'format ascii|binary_little_endian|binary_big_endian 1.0', got '" + shown_line(line) + "'");
             ascii = kind == "ascii";
+            big_endian = kind == "binary_big_endian";
             format = true;
         } else if (keyword == "element") {
             std::string count_text;
@@ -124,7 +217,7 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                 (words >> extra))
                 return refuse("expected 'element NAME COUNT', got '" + shown_line(line) + "'");
             const std::uintmax_t count = std::stoull(count_text);
-            elements.push_back({element, count});
+            elements.push_back({element, count, {}});
             if (element == "vertex") {
                 vertices = count;
                 vertex_line = number;
@@ -142,11 +235,11 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                     return refuse("expected 'property list COUNT_TYPE ITEM_TYPE NAME', got '" + shown_line(line) + "'");
                 if (element == "vertex") return refuse("a list property of the vertices");
                 if (element == "face") face_list = true;
-                elements.back().lists.push_back(true);
+                elements.back().properties.push_back({true, item_type, count_type});
             } else {
                 words >> name;
                 if (ply_type_bytes(type) == 0 || name.empty() || (words >> extra)) return refuse("expected 'property TYPE NAME', got '" + shown_line(line) + "'");
-                elements.back().lists.push_back(false);
+                elements.back().properties.push_back({false, type, {}});
                 if (element == "vertex") {
                     ++vertex_values;
                     vertex_bytes += ply_type_bytes(type);
@@ -159,7 +252,8 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
             const std::uintmax_t vertex_size = std::max<std::uintmax_t>(ascii ? 2 * vertex_values : vertex_bytes, 1);
             const std::uintmax_t face_size = ascii ? ascii_face : binary_face;
             if (too_many(vertices, vertex_size, faces, face_size, size)) return counts_message(path, vertex_line, vertices, faces, size);
-            return ascii ? check_ply_ascii_body(path, file, number, elements, vertices) : std::nullopt;
+            return ascii ? check_ply_ascii_body(path, file, number, elements, vertices)
+                         : check_ply_binary_body(path, file, elements, vertices, big_endian, size);
         } else {
             return refuse("unknown keyword '" + shown_line(keyword) + "'");
         }

@@ -1,6 +1,6 @@
 #include "hexsheet/opt/triangle_surface.h"
 
-#include "ascii_off.h"
+#include "off_file.h"
 #include "surface_file_checks.h"
 
 // OpenMesh: the IO header before the mesh type, so that the readers are registered with it.
@@ -199,11 +199,11 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     // unreadable file apart from one whose content OpenMesh rejects.
     if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
     SurfaceArrays arrays;
-    // An ASCII OFF is read here (ascii_off.h); the other formats, and a binary OFF, by OpenMesh.
-    opt_detail::AsciiOff off;
-    if (extension == ".off") off = opt_detail::read_ascii_off(path);
+    // An OFF is read here (off_file.h); the other formats by OpenMesh.
+    opt_detail::OffFile off;
+    if (extension == ".off") off = opt_detail::read_off(path);
     if (off.problem) return make_error(ErrorCode::parse, *off.problem);
-    if (extension == ".off" && !off.binary) {
+    if (extension == ".off") {
         arrays.points = std::move(off.points);
         arrays.triangles = std::move(off.triangles);
     } else {

@@ -1,5 +1,6 @@
 // Tests of TriangleSurface (libopt/src/triangle_surface.cpp): closest points, normals, reading
 // through OpenMesh, the boundary of a hex mesh, errors.
+#include <cstring>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -344,6 +345,138 @@ TEST(TriangleSurface, ReadRefusesABinaryStlShorterThanItsCount) {
     auto b = TriangleSurface::read(whole.string());
     ASSERT_TRUE(b.ok()) << b.error().message;
     EXPECT_EQ(b.value().triangles().size(), 1u);
+}
+
+// A binary OFF of a tetrahedron as OFF(5) has it: big-endian counts, floats and indices, each
+// face ending with a colour count (face 3 with an RGB colour). `keyword` may carry prefixes (their
+// floats follow each vertex's coordinates); `corners` and `index` replace face 0's corner count and
+// first corner; `little` writes the machine order of OpenMesh's writer instead.
+std::string binary_off(const std::string& keyword = "OFF", std::int32_t corners = 3, std::int32_t index = 0, bool little = false) {
+    std::string out = keyword + " BINARY\n";
+    auto put = [&](std::uint32_t bits) {
+        for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((bits >> (8 * (little ? k : 3 - k))) & 0xff));
+    };
+    auto put_float = [&](float x) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &x, 4);
+        put(bits);
+    };
+    const int extra = (keyword.find("ST") == 0 ? 2 : 0) + (keyword.find('C') != std::string::npos ? 4 : 0) + (keyword.find("NOFF") != std::string::npos ? 3 : 0);
+    put(4), put(4), put(6);
+    const float points[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (const auto& p : points) {
+        for (float x : p) put_float(x);
+        for (int k = 0; k < extra; ++k) put_float(0.5f);
+    }
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (int f = 0; f < 4; ++f) {
+        put(static_cast<std::uint32_t>(f == 0 ? corners : 3));
+        for (int k = 0; k < 3; ++k) put(static_cast<std::uint32_t>(f == 0 && k == 0 ? index : faces[f][k]));
+        put(f == 3 ? 3 : 0);
+        if (f == 3) put_float(1.0f), put_float(0.0f), put_float(0.0f);
+    }
+    return out;
+}
+
+TEST(TriangleSurface, ReadsABinaryOffAsGeomviewDefinesItAndRefusesABrokenOneNamingTheByte) {
+    // OpenMesh read these as "no triangles": it takes the machine's byte order and no colour count.
+    for (const char* keyword : {"OFF", "NOFF", "CNOFF", "STCNOFF"}) {
+        const auto path = temp_path(std::string("binary_") + keyword + ".off");
+        write_file(path, "# a comment first\n" + binary_off(keyword));
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_TRUE(s.ok()) << keyword << ": " << s.error().message;
+        ASSERT_EQ(s->triangles().size(), 4u) << keyword;
+        ASSERT_EQ(s->points().size(), 4u) << keyword;
+        EXPECT_EQ(s->points()[3].z, 1.0) << keyword;
+        EXPECT_EQ(s->triangles()[3][0], 1) << keyword;
+    }
+    struct Broken {
+        std::string file, expected;
+    };
+    const std::string header = "OFF BINARY\n";
+    const std::size_t face0 = header.size() + 12 + 4 * 12;
+    const std::vector<Broken> cases = {
+        {binary_off("OFF", 2000000000), "face 0 (at byte " + std::to_string(face0) + ") has 2000000000 corners: at least 3 are needed"},
+        {binary_off("OFF", -5), "face 0 (at byte " + std::to_string(face0) + ") has -5 corners"},
+        {binary_off("OFF", 3, 4), "face 0 (at byte " + std::to_string(face0) + "): corner 0 names vertex 4, not one of the 4"},
+        {binary_off("OFF", 3, 0, true), "the binary header declares 67108864 vertices and 67108864 faces, more than its"},
+        {header + std::string(8, '\0'), "the file ends before the vertex, face and edge counts"},
+        {binary_off().substr(0, binary_off().size() - 8), "face 3 (at byte " + std::to_string(face0 + 3 * 20) + ") has a colour count of 3"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const auto path = temp_path("broken_binary" + std::to_string(i) + ".off");
+        write_file(path, cases[i].file);
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_FALSE(s.ok()) << i;
+        EXPECT_NE(s.error().message.find(path.string() + ": " + cases[i].expected), std::string::npos) << i << ": " << s.error().message;
+        EXPECT_NE(s.error().message.find("big-endian"), std::string::npos) << s.error().message;
+    }
+}
+
+// A binary PLY of a tetrahedron: float coordinates, faces as a list of `count_type` lengths and
+// int indices, in either byte order; `length` and `index` replace the first face's length and
+// first corner, `cut` bytes are taken off the end.
+std::string binary_ply(bool big_endian, const std::string& count_type, std::int64_t length = 3, std::int64_t index = 0, std::size_t cut = 0) {
+    std::string out = std::string("ply\nformat ") + (big_endian ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 4\nproperty list " + count_type +
+                      " int vertex_indices\nend_header\n";
+    auto put = [&](std::uint64_t bits, int bytes) {
+        for (int k = 0; k < bytes; ++k) out.push_back(static_cast<char>((bits >> (8 * (big_endian ? bytes - 1 - k : k))) & 0xff));
+    };
+    const float points[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (const auto& p : points)
+        for (float x : p) {
+            std::uint32_t bits;
+            std::memcpy(&bits, &x, 4);
+            put(bits, 4);
+        }
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    const int count_bytes = count_type == "uchar" ? 1 : 4;
+    for (int f = 0; f < 4; ++f) {
+        put(static_cast<std::uint64_t>(f == 0 ? length : 3), count_bytes);
+        for (int k = 0; k < 3; ++k) put(static_cast<std::uint64_t>(static_cast<std::uint32_t>(f == 0 && k == 0 ? index : faces[f][k])), 4);
+    }
+    out.resize(out.size() - cut);
+    return out;
+}
+
+TEST(TriangleSurface, ReadRefusesABinaryPlyBodyItsHeaderDoesNotDescribe) {
+    // Unbroken, in both byte orders and with either length type, the tetrahedron reads.
+    for (bool big : {false, true})
+        for (const char* count_type : {"uchar", "int"}) {
+            const auto path = temp_path(std::string("tetra_") + (big ? "be_" : "le_") + count_type + ".ply");
+            write_file(path, binary_ply(big, count_type));
+            auto s = TriangleSurface::read(path.string());
+            ASSERT_TRUE(s.ok()) << path << ": " << s.error().message;
+            EXPECT_EQ(s->triangles().size(), 4u) << path;
+            EXPECT_EQ(s->points().size(), 4u) << path;
+        }
+    // OpenMesh took 8 GB and 35 s over the first and ran out of memory on the second (-5 read
+    // as 2^64 - 5 corners).
+    struct Broken {
+        std::string file, expected;
+    };
+    // Byte offsets in the file: the header, then 4 vertices of 12 bytes; a face of 3 int corners
+    // takes 13 bytes with a uchar length, 16 with an int one.
+    auto body_at = [](const std::string& file) { return std::to_string(file.find("end_header\n") + 11 + 48); };
+    const std::string le_int = binary_ply(false, "int", 2000000000), be_int = binary_ply(true, "int", -5), le_uchar = binary_ply(false, "uchar", 3, 7);
+    const std::string header_uchar = std::to_string(le_uchar.find("end_header\n") + 11);
+    const std::vector<Broken> cases = {
+        {le_int, "face 0 (at byte " + body_at(le_int) + " of the file) declares a list of 2000000000 items, more than the 60 bytes left in the file hold"},
+        {be_int, "face 0 (at byte " + body_at(be_int) + " of the file) declares a negative list length (-5)"},
+        {le_uchar, "face 0 (at byte " + body_at(le_uchar) + " of the file) names vertex 7, not one of the 4 vertices"},
+        {binary_ply(false, "int", 3, -1), "face 0 (at byte " + body_at(le_int) + " of the file) names vertex -1, not one of the 4 vertices"},
+        {binary_ply(false, "uchar", 3, 0, 5), "face 3 (at byte " + std::to_string(std::stoul(body_at(le_uchar)) + 39) +
+                                                  " of the file) declares a list of 3 items, more than the 7 bytes left in the file hold"},
+        {binary_ply(false, "uchar", 3, 0, 60), "the binary body ends within its 4 vertex records (12 bytes each, 40 bytes left at byte " + header_uchar + ")"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const auto path = temp_path("broken_binary" + std::to_string(i) + ".ply");
+        write_file(path, cases[i].file);
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_FALSE(s.ok()) << i;
+        EXPECT_NE(s.error().message.find(path.string() + ": " + cases[i].expected), std::string::npos) << i << ": " << s.error().message;
+    }
 }
 
 TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
