@@ -15,9 +15,14 @@
 
 namespace hexsheet {
 
-bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double quality_floor) {
+namespace {
+// Issue 5: a minimum scaled Jacobian below this fails a mesh.
+constexpr double acceptable_minimum = 0.3;
+}  // namespace
+
+bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable) {
     if (refined.quality.inverted != uniform.quality.inverted) return refined.quality.inverted < uniform.quality.inverted;
-    const double floor = std::min(uniform.quality.min_scaled_jacobian, quality_floor);
+    const double floor = std::min(uniform.quality.min_scaled_jacobian, acceptable);
     return refined.fidelity.hausdorff < uniform.fidelity.hausdorff && refined.quality.min_scaled_jacobian >= floor;
 }
 
@@ -51,7 +56,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
         first->report.total_seconds += first->report.stages.back().seconds;
         return first;
     }
-    const bool keep_refined = missed_retry_is_better(first->report, second->report, options.quality_floor);
+    const bool keep_refined = missed_retry_is_better(first->report, second->report, acceptable_minimum);
     SurfaceToHexResult& kept = keep_refined ? *second : *first;
     const SurfaceToHexReport& other = keep_refined ? first->report : second->report;
     auto summary = [](const SurfaceToHexReport& r) {

@@ -18,15 +18,20 @@ std::int64_t cell_holding(const BackgroundGrid& grid, const Vec3& p) {
     return static_cast<std::int64_t>(i) + static_cast<std::int64_t>(grid.nx) * (static_cast<std::int64_t>(j) + static_cast<std::int64_t>(grid.ny) * static_cast<std::int64_t>(k));
 }
 
-Vec3 triangle_centre(const TriangleSurface& surface, std::size_t t) {
-    const auto points = surface.points();
-    const auto& tri = surface.triangles()[t];
-    return (points[static_cast<std::size_t>(tri[0])] + points[static_cast<std::size_t>(tri[1])] + points[static_cast<std::size_t>(tri[2])]) / 3.0;
-}
+// The grid cells to refine around, and the triangles whose samples put them there.
+struct FlaggedCells {
+    std::vector<std::int64_t> cells;      ///< may repeat
+    std::vector<std::uint8_t> triangles;  ///< per triangle, 1: flagged
 
-// Per triangle: the grid cell holding its centre if the part or the gap there is thinner than
-// `thickness`, else -1.
-std::vector<std::int64_t> thin_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
+    void add(const FlaggedCells& other) {
+        cells.insert(cells.end(), other.cells.begin(), other.cells.end());
+        for (std::size_t t = 0; t < triangles.size(); ++t) triangles[t] |= other.triangles[t];
+    }
+};
+
+// The cells holding the centres of the triangles where the part or the gap is thinner than
+// `thickness`.
+FlaggedCells thin_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness) {
     const auto points = surface.points();
     const auto triangles = surface.triangles();
     const double half = 0.5 * thickness;
@@ -50,23 +55,35 @@ std::vector<std::int64_t> thin_sample_cells(const BackgroundGrid& grid, const Tr
         if (!thin_towards(-1.0) && !thin_towards(1.0)) return;
         cell_of[t] = cell_holding(grid, centre);
     });
-    return cell_of;
+    FlaggedCells out;
+    out.triangles.assign(triangles.size(), 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        if (cell_of[t] >= 0) {
+            out.cells.push_back(cell_of[t]);
+            out.triangles[t] = 1;
+        }
+    return out;
 }
 
 // A missed part joins the part the grid holds within about a cell beyond its last missed
 // sample: its box reaches that far, or its refined cells may end apart from the coarse solid.
 constexpr int missed_margin = 1;
 
-// Per triangle: the grid cell holding its centre if no grid cell within two cells of that one
-// that has its centre inside the surface (winding number above 1/2) comes nearer than `reach`
-// to the triangle's centre, else -1. On a flat stretch, at any angle to the grid, the cells
-// inside come within 0.87 of a cell (half a cube's diagonal: the cube holding the point that
-// deep below the surface has its centre inside). Each cell centre's winding number is taken once.
-std::vector<std::int64_t> missed_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
-                                              double reach, int threads) {
+// The cells holding the samples of the surface that no grid cell within two cells of the sample's
+// with its centre inside the surface (winding number above 1/2) comes nearer than `reach` to, and
+// the triangles they lie on. A triangle's samples are a lattice on it, its corners and edges
+// among them, at most half a cell apart, and its centre. On a flat stretch, at any angle to the
+// grid, the cells inside come within 0.87 of a cell (half a cube's diagonal: the cube holding the
+// point that deep below the surface has its centre inside). The lattice counts where triangles
+// are large against the cells: the apex of a spike of a few long triangles is missed while
+// their centres, well down its sides, are held, and the samples along its edges carry the boxes
+// down to the part the grid holds (blob-closed at 120k: 4.6 cells short). Each cell centre's
+// winding number is taken once.
+FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach,
+                                 int threads) {
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
-    const std::size_t triangles = surface.triangles().size();
-    std::vector<std::int64_t> cell_of(triangles, -1);
+    const auto points = surface.points();
+    const auto triangles = surface.triangles();
     auto ijk = [&](std::int64_t cell) {
         return std::array<int, 3>{static_cast<int>(cell % nx), static_cast<int>((cell / nx) % ny), static_cast<int>(cell / (static_cast<std::int64_t>(nx) * ny))};
     };
@@ -77,13 +94,37 @@ std::vector<std::int64_t> missed_sample_cells(const BackgroundGrid& grid, const 
                 for (int i = std::max(c[0] - 2, 0); i <= std::min(c[0] + 2, nx - 1); ++i)
                     visit(i + static_cast<std::int64_t>(nx) * (j + static_cast<std::int64_t>(ny) * k), i, j, k);
     };
-    std::vector<std::int64_t> home(triangles, -1);
-    tbb::parallel_for(std::size_t{0}, triangles, [&](std::size_t t) { home[t] = cell_holding(grid, triangle_centre(surface, t)); });
+    // Per triangle, n divisions of its edges (n (n + 3) / 2 + 2 samples with the centre); its
+    // samples start at first[t].
+    auto corner = [&](std::size_t t, int c) { return points[static_cast<std::size_t>(triangles[t][static_cast<std::size_t>(c)])]; };
+    std::vector<int> divisions(triangles.size());
+    std::vector<std::size_t> first(triangles.size() + 1, 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+        const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+        const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+        const double n = std::ceil(longest / (0.5 * grid.size));
+        divisions[t] = std::isfinite(n) ? static_cast<int>(std::clamp(n, 1.0, 4096.0)) : 1;
+        const std::size_t d = static_cast<std::size_t>(divisions[t]);
+        first[t + 1] = first[t] + (d + 1) * (d + 2) / 2 + 1;
+    }
+    const std::size_t samples = first.back();
+    std::vector<std::int64_t> home(samples, -1);
+    std::vector<Vec3> where(samples);
+    tbb::parallel_for(std::size_t{0}, triangles.size(), [&](std::size_t t) {
+        const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+        const int n = divisions[t];
+        std::size_t at = first[t];
+        where[at++] = (a + b + c) / 3.0;
+        for (int i = 0; i <= n; ++i)
+            for (int j = 0; i + j <= n; ++j)
+                where[at++] = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+        for (std::size_t k = first[t]; k < first[t + 1]; ++k) home[k] = cell_holding(grid, where[k]);
+    });
     // 0: not near the surface, 1: near, to be classified, 2: near and inside.
     std::vector<std::uint8_t> state(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
     std::vector<std::int64_t> near;
     for (std::int64_t h : home)
-        if (h >= 0)
+        if (h >= 0 && state[static_cast<std::size_t>(h)] == 0)
             around(h, [&](std::int64_t n, int, int, int) {
                 if (state[static_cast<std::size_t>(n)]) return;
                 state[static_cast<std::size_t>(n)] = 1;
@@ -97,25 +138,34 @@ std::vector<std::int64_t> missed_sample_cells(const BackgroundGrid& grid, const 
     const std::vector<double> w = winding.at(centres, threads);
     for (std::size_t i = 0; i < near.size(); ++i)
         if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = 2;
-    tbb::parallel_for(std::size_t{0}, triangles, [&](std::size_t t) {
-        if (home[t] < 0) return;
-        const Vec3 s = triangle_centre(surface, t);
+    std::vector<std::uint8_t> missed(samples, 0);
+    tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t s) {
+        if (home[s] < 0) return;
+        const Vec3 p = where[s];
         bool covered = false;
-        around(home[t], [&](std::int64_t n, int i, int j, int k) {
+        around(home[s], [&](std::int64_t n, int i, int j, int k) {
             if (covered || state[static_cast<std::size_t>(n)] != 2) return;
-            // The distance from s to the cube of cell (i, j, k).
-            const Vec3 d = (s - grid.lo) / grid.size - Vec3{i + 0.5, j + 0.5, k + 0.5};
+            // The distance from p to the cube of cell (i, j, k).
+            const Vec3 d = (p - grid.lo) / grid.size - Vec3{i + 0.5, j + 0.5, k + 0.5};
             const Vec3 out{std::max(std::abs(d.x) - 0.5, 0.0), std::max(std::abs(d.y) - 0.5, 0.0), std::max(std::abs(d.z) - 0.5, 0.0)};
             covered = length(out) * grid.size < reach;
         });
-        if (!covered) cell_of[t] = home[t];
+        missed[s] = !covered;
     });
-    return cell_of;
+    FlaggedCells out;
+    out.triangles.assign(triangles.size(), 0);
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+        for (std::size_t k = first[t]; k < first[t + 1]; ++k)
+            if (missed[k]) {
+                out.cells.push_back(home[k]);
+                out.triangles[t] = 1;
+            }
+    return out;
 }
 
 // The boxes around the cells `cell_of` holds (per triangle, -1 for none), each grown by `margin`
 // cells, and their marks.
-ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::int64_t>& cell_of, int margin) {
+ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& surface, const FlaggedCells& flagged, int margin) {
     ThinPartMarks out;
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
     const auto points = surface.points();
@@ -127,9 +177,8 @@ ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& su
     // the closure fills ever further (a diagonal staircase fills its whole quadrant).
     std::vector<std::uint8_t> thin(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
     std::vector<std::int64_t> cells;
-    for (std::int64_t cell : cell_of) {
-        if (cell < 0) continue;
-        ++out.thin_samples;
+    for (std::uint8_t f : flagged.triangles) out.thin_samples += f;
+    for (std::int64_t cell : flagged.cells) {
         if (!thin[static_cast<std::size_t>(cell)]) cells.push_back(cell);
         thin[static_cast<std::size_t>(cell)] = 1;
     }
@@ -203,7 +252,7 @@ ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& su
             if (!in) continue;
             const double area = 0.5 * length(cross(b - a, c - a));
             box.area += area;
-            if (cell_of[t] >= 0) box.thin_area += area;
+            if (flagged.triangles[t]) box.thin_area += area;
             break;
         }
     }
@@ -224,14 +273,11 @@ ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurfac
 
 ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
                                    const ThinRefinement& refinement, int threads) {
-    std::vector<std::int64_t> cell_of(surface.triangles().size(), -1);
-    if (refinement.thin_cells > 0.0) cell_of = thin_sample_cells(grid, surface, refinement.thin_cells * grid.size);
-    if (refinement.missed_cells > 0.0) {
-        const std::vector<std::int64_t> missed = missed_sample_cells(grid, surface, winding, refinement.missed_cells * grid.size, threads);
-        for (std::size_t t = 0; t < cell_of.size(); ++t)
-            if (cell_of[t] < 0) cell_of[t] = missed[t];
-    }
-    return boxes_around(grid, surface, cell_of, refinement.missed_cells > 0.0 ? missed_margin : 0);
+    FlaggedCells flagged;
+    flagged.triangles.assign(surface.triangles().size(), 0);
+    if (refinement.thin_cells > 0.0) flagged.add(thin_sample_cells(grid, surface, refinement.thin_cells * grid.size));
+    if (refinement.missed_cells > 0.0) flagged.add(missed_sample_cells(grid, surface, winding, refinement.missed_cells * grid.size, threads));
+    return boxes_around(grid, surface, flagged, refinement.missed_cells > 0.0 ? missed_margin : 0);
 }
 
 std::size_t ThinBox::cells() const {

@@ -114,6 +114,72 @@ TEST(ThinParts, WhatAUniformGridMissesIsFoundAndWhatItHoldsIsNot) {
     EXPECT_EQ(mark_missed_parts(hg, held_surface, held_winding, 1.5 * hg.size, 1).thin_samples, 0u);
 }
 
+// A unit ball with a spike of four long triangles: a pyramid on a small triangle inside the ball
+// at x = 0.8 (radius 0.16) to an apex at x = 2, its axis on a line of grid nodes of the cells of
+// 0.2 around it (as the needle's), so no cell centre lies in it beyond the ball. The side
+// triangles' centres (x about 1.2) lie within reach of the ball's cells: only samples nearer the
+// apex show the part missed.
+TriangleArrays ball_with_a_spike() {
+    TriangleArrays t = cases::icosphere(4, 1.0);
+    const std::int32_t o = static_cast<std::int32_t>(t.points.size());
+    for (int k = 0; k < 3; ++k) {
+        const double a = 2.0 * 3.14159265358979 * k / 3.0;
+        t.points.push_back({0.8, 0.16 * std::cos(a), 0.16 * std::sin(a)});
+    }
+    t.points.push_back({2.0, 0.0, 0.0});
+    // Outward: the base faces -x, the sides away from the axis.
+    t.triangles.push_back({o, o + 2, o + 1});
+    for (int k = 0; k < 3; ++k) t.triangles.push_back({o + k, o + (k + 1) % 3, o + 3});
+    // The spike stays within the ball's extent in y and z: moving it there leaves the grid as is.
+    const BackgroundGrid g = test::grid_around(t, 0.2);
+    const double y = g.lo.y + std::round(-g.lo.y / g.size) * g.size, z = g.lo.z + std::round(-g.lo.z / g.size) * g.size;
+    for (std::size_t i = static_cast<std::size_t>(o); i < t.points.size(); ++i) t.points[i] += Vec3{0.0, y, z};
+    return t;
+}
+
+TEST(ThinParts, TheApexOfASpikeOfLongTrianglesIsFoundAndItsBoxReachesWhatTheGridHolds) {
+    const TriangleArrays model = ball_with_a_spike();
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    ASSERT_GT(winding.at(model.points.back() - Vec3{0.05, 0.0, 0.0}), 0.5) << "the spike faces out";
+    const BackgroundGrid g = grid_around(model, 0.2);
+    const ThinPartMarks m = mark_missed_parts(g, surface, winding, 1.25 * g.size, 1);
+    EXPECT_EQ(m.boxes, 1u);
+    EXPECT_GE(m.thin_samples, 3u);  // the three sides
+    double lowest = 1e9, highest = -1e9;
+    for (int k = 0; k <= g.nz; ++k)
+        for (int j = 0; j <= g.ny; ++j)
+            for (int i = 0; i <= g.nx; ++i)
+                if (m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))]) {
+                    const double x = g.lo.x + i * g.size;
+                    lowest = std::min(lowest, x);
+                    highest = std::max(highest, x);
+                }
+    EXPECT_GE(highest, 2.0) << "the apex's cell";
+    // Down the spike to where the grid holds it (a cell from the ball), not onto the ball.
+    EXPECT_LT(lowest, 1.4);
+    EXPECT_GT(lowest, 0.6);
+}
+
+TEST(SurfaceToHex, TheRefinedRetryBringsTheMeshToTheApexOfASpike) {
+    const TriangleSurface surface = surface_of(ball_with_a_spike());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    ASSERT_GT(uniform->report.fidelity.surface_to_mesh, 0.4) << "the case needs an apex the uniform grid loses";
+    options.retry_missed = 1.25;
+    auto retried = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(retried)) << retried.error().message;
+    ASSERT_FALSE(retried->report.notes.empty());
+    EXPECT_GT(retried->report.refined_cells, 0u) << retried->report.notes.back();
+    EXPECT_EQ(retried->report.quality.inverted, 0u);
+    test::expect_valid(retried->mesh, "ball with a spike, retried on a refined grid");
+    EXPECT_LT(retried->report.fidelity.surface_to_mesh, 0.6 * uniform->report.fidelity.surface_to_mesh);
+}
+
 // A thin disc above two balls with a narrow gap between them: two boxes to refine. The disc's box
 // is nearly all thin surface and holds few cells inside; the gap's box holds a few thin triangles
 // and the balls' cells around them.
@@ -321,15 +387,16 @@ TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQua
         r.fidelity.diagonal = 1.0;
         return r;
     };
-    const double floor = 0.4;
+    const double floor = 0.3;
     // Fewer inverted wins whatever the rest (rotor_small at 30k: 0 uniform, 163 refined).
     EXPECT_TRUE(missed_retry_is_better(report(3, -0.5, 0.01), report(0, 0.1, 0.05), floor));
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.1, 0.05), report(163, -0.98, 0.02), floor));
     // As many: closer, with the minimum at the uniform's or the floor (camel: 0.403 -> 0.420, 3.12 -> 1.42 %).
     EXPECT_TRUE(missed_retry_is_better(report(0, 0.403, 0.0312), report(0, 0.420, 0.0142), floor));
-    EXPECT_TRUE(missed_retry_is_better(report(0, 0.6, 0.03), report(0, 0.41, 0.02), floor));   // above the floor
-    EXPECT_FALSE(missed_retry_is_better(report(0, 0.6, 0.03), report(0, 0.39, 0.02), floor));  // below it and the uniform's
-    EXPECT_TRUE(missed_retry_is_better(report(0, 0.1, 0.0417), report(0, 0.299, 0.0343), floor));  // boeing
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.432, 0.0431), report(0, 0.363, 0.0079), floor));  // blob-closed at 120k
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.6, 0.03), report(0, 0.29, 0.02), floor));  // below the floor and the uniform's
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.1, 0.0417), report(0, 0.299, 0.0343), floor));  // boeing: below the floor, above the uniform's
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.25, 0.03), report(0, 0.2, 0.02), floor));
     // Farther from the surface: the uniform's (dino: 1.37 -> 1.75 %).
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.321, 0.0137), report(0, 0.35, 0.0175), floor));
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.5, 0.02), report(0, 0.5, 0.02), floor));  // a tie keeps the first

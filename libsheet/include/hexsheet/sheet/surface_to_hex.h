@@ -58,7 +58,8 @@ struct SurfaceToHexOptions {
     /// On a uniform grid of its own sizing (no background given, the inside kept, no refinement
     /// asked for): when the grid misses parts of the surface by more than this many cells
     /// (mark_missed_parts, as refine_missed), the surface is meshed a second time with
-    /// refine_missed at this value, and that mesh is kept if it is better (missed_retry_is_better);
+    /// refine_missed at this value, and that mesh is kept if it is better (missed_retry_is_better,
+    /// with 0.3 as the acceptable minimum);
     /// a note says which was kept. Only models with such parts pay for the second run. 0: never.
     double retry_missed = 1.25;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
@@ -227,8 +228,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
 /// Whether the mesh of a grid refined around the parts a uniform grid missed (`refined`) is kept
 /// over the uniform grid's (`uniform`): it leaves fewer hexes inverted, or as many and is closer
 /// to the surface (two-sided Hausdorff distance) with a minimum scaled Jacobian no lower than
-/// the smaller of the uniform mesh's and `quality_floor`. (The refinement is for fidelity: at a
-/// tip that tapers to a point the refined cells are lost too and the mesh comes out worse.)
-bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double quality_floor);
+/// the smaller of the uniform mesh's and `acceptable` (surface_to_hex passes 0.3, below which
+/// issue 5 counts a mesh as failed). The refinement is for fidelity, and it can cost quality: at
+/// a tip that tapers to a point the refined cells are lost too and the mesh comes out worse.
+bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable);
 
 }  // namespace hexsheet

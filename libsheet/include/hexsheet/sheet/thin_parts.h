@@ -64,15 +64,16 @@ struct ThinRefinement {
     double missed_cells = 0.0;  ///< refine where the grid would miss the surface by more than this many cells (mark_missed_parts); 0: not
 };
 
-/// Finds the grid cells holding a triangle centre that no grid cell with its centre inside the
-/// surface (winding number above 1/2) comes within `reach` of (the distance to the cell's cube),
-/// among the cells within two cells of it: the parts of the surface a uniform grid at this size
+/// Finds the grid cells holding a triangle's centre or corner that no grid cell with its centre
+/// inside the surface (winding number above 1/2) comes within `reach` of (the distance to the
+/// cell's cube), among the cells within two cells of it (a triangle counts once, thin_samples
+/// counts triangles): the parts of the surface a uniform grid at this size
 /// would miss (a tail, a finger, an antler's tip thinner than a cell), and nothing where the
 /// grid's solid reaches the surface, however thin the part is there (on a flat stretch, at any
 /// angle, it comes within 0.87 cells). Boxes as mark_thin_parts, each grown by a cell: a missed
 /// part joins the part the grid holds there, and its refined cells should reach that far.
 /// Precondition: 0 < reach (beyond two cells it changes nothing). Cost: one winding number per
-/// cell within two cells of a triangle centre, in parallel.
+/// cell within two cells of a triangle centre or a point, in parallel.
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
 
 /// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0) and of
