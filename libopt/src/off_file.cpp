@@ -100,7 +100,9 @@ OffFile read_binary_off(const std::string& path, std::ifstream& file, std::uintm
         const std::string face = "face " + std::to_string(i) + " (at byte " + byte(face_at) + ")";
         if (left() < 4) return refuse("the file ends in " + face + " of the " + std::to_string(f));
         const std::intmax_t corners = integer();
-        if (corners < 3 || static_cast<std::uintmax_t>(corners) > (left() - 4) / 4)
+        // Room for the corners and the colour count after them.
+        const std::size_t room = left() >= 4 ? (left() - 4) / 4 : 0;
+        if (corners < 3 || static_cast<std::uintmax_t>(corners) > room)
             return refuse(face + " has " + std::to_string(corners) + " corners: at least 3 are needed, and no more than the file holds");
         corner.clear();
         for (std::intmax_t k = 0; k < corners; ++k) {

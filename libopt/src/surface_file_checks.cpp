@@ -246,6 +246,9 @@ std::optional<std::string> check_ply(const std::string& path, std::ifstream& fil
                 }
             }
         } else if (keyword == "end_header") {
+            // The body starts after this line's newline: anything else on it would be read as the
+            // body by OpenMesh and skipped here (a tab, then binary values: OpenMesh ran out of memory).
+            if (words >> extra) return refuse("expected 'end_header' alone on its line, got '" + shown_line(line) + "'");
             if (!format) return refuse("end_header before any format line");
             if (vertex_values < 3) return refuse("end_header, but the vertices have fewer than three properties");
             if (faces > 0 && !face_list) return refuse("end_header, but the faces have no list of vertex indices");

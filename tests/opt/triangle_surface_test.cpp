@@ -395,7 +395,7 @@ TEST(TriangleSurface, ReadsABinaryOffAsGeomviewDefinesItAndRefusesABrokenOneNami
     };
     const std::string header = "OFF BINARY\n";
     const std::size_t face0 = header.size() + 12 + 4 * 12;
-    const std::vector<Broken> cases = {
+    std::vector<Broken> cases = {
         {binary_off("OFF", 2000000000), "face 0 (at byte " + std::to_string(face0) + ") has 2000000000 corners: at least 3 are needed"},
         {binary_off("OFF", -5), "face 0 (at byte " + std::to_string(face0) + ") has -5 corners"},
         {binary_off("OFF", 3, 4), "face 0 (at byte " + std::to_string(face0) + "): corner 0 names vertex 4, not one of the 4"},
@@ -403,6 +403,16 @@ TEST(TriangleSurface, ReadsABinaryOffAsGeomviewDefinesItAndRefusesABrokenOneNami
         {header + std::string(8, '\0'), "the file ends before the vertex, face and edge counts"},
         {binary_off().substr(0, binary_off().size() - 8), "face 3 (at byte " + std::to_string(face0 + 3 * 20) + ") has a colour count of 3"},
     };
+    {
+        // Found by fuzz/surface_fuzz.cpp (a heap overflow): face 0's four colour values leave face 1
+        // its corner count and nothing after it.
+        std::string file = binary_off();
+        const std::size_t face1 = face0 + 20;
+        file.replace(header.size() + 4, 4, std::string("\0\0\0\2", 4));             // 2 faces
+        file.replace(face0 + 16, 4, std::string("\0\0\0\4", 4));                    // face 0: 4 colours
+        file = file.substr(0, face1) + std::string(16, '\0') + std::string("\0\0\0\3", 4);  // and face 1's count
+        cases.push_back({file, "face 1 (at byte " + std::to_string(face1 + 16) + ") has 3 corners: at least 3 are needed, and no more than the file holds"});
+    }
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const auto path = temp_path("broken_binary" + std::to_string(i) + ".off");
         write_file(path, cases[i].file);
@@ -493,6 +503,10 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
          "line 3 of the PLY header: unknown keyword 'elem?nt'"},
         {"ply\nformat ascii 1.property float x\n" + face + "end_header\n", "line 2 of the PLY header: expected 'format"},
         {"ply\nformat ascii 1.0\n" + vertex + face + "end_he", "the PLY header: unknown keyword 'end_he0'"},
+        // Found by fuzz/surface_fuzz.cpp: OpenMesh read the binary values after the tab as the body
+        // (a list of 4294967290 corners: out of memory) where the check started after the newline.
+        {"ply\nformat binary_big_endian 1.0\n" + vertex + face + "end_header\t\xff\xff\xff\xfa\n",
+         "line 9 of the PLY header: expected 'end_header' alone on its line, got 'end_header\?\?\?\?\?'"},
         {"ply\nformat ascii 1.0\n" + vertex + "element face,1\nproperty list uchar int vertex_indices\nend_header\n",
          "line 7 of the PLY header: expected 'element NAME COUNT'"},
         {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" + face + "end_header\n", "fewer than three properties"},
