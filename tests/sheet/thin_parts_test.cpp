@@ -59,6 +59,15 @@ TEST(ThinParts, ANarrowGapIsFoundWhereItsWallsFaceEachOther) {
                 }
 }
 
+// Moves the points of `t` from `first` on in y and z so that the x axis through them lies on a
+// line of grid nodes of the cells of 0.2 around `t` (they stay within its extent in y and z, so
+// the grid stays as it is).
+void onto_a_node_line(TriangleArrays& t, std::size_t first) {
+    const BackgroundGrid g = test::grid_around(t, 0.2);
+    const double y = g.lo.y + std::round(-g.lo.y / g.size) * g.size, z = g.lo.z + std::round(-g.lo.z / g.size) * g.size;
+    for (std::size_t i = first; i < t.points.size(); ++i) t.points[i] += Vec3{0.0, y, z};
+}
+
 // A unit ball with a needle 0.16 thick along x from inside it to x = 2, its axis on a line of
 // grid nodes of the cells of 0.2 around it: no cell centre lies in the needle (the nearest sit
 // 0.1 off its axis in y and in z, 0.14 from it), so a uniform grid holds none of it beyond the
@@ -69,9 +78,7 @@ TriangleArrays ball_with_a_needle() {
     for (const Vec3& p : needle.points) t.points.push_back({1.45 + 0.55 * p.x, 0.08 * p.y, 0.08 * p.z});
     for (const auto& tri : needle.triangles) t.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
     // The needle stays within the ball's extent in y and z: moving it there leaves the grid as is.
-    const BackgroundGrid g = test::grid_around(t, 0.2);
-    const double y = g.lo.y + std::round(-g.lo.y / g.size) * g.size, z = g.lo.z + std::round(-g.lo.z / g.size) * g.size;
-    for (std::size_t i = static_cast<std::size_t>(offset); i < t.points.size(); ++i) t.points[i] += Vec3{0.0, y, z};
+    onto_a_node_line(t, static_cast<std::size_t>(offset));
     return t;
 }
 
@@ -131,9 +138,7 @@ TriangleArrays ball_with_a_spike() {
     t.triangles.push_back({o, o + 2, o + 1});
     for (int k = 0; k < 3; ++k) t.triangles.push_back({o + k, o + (k + 1) % 3, o + 3});
     // The spike stays within the ball's extent in y and z: moving it there leaves the grid as is.
-    const BackgroundGrid g = test::grid_around(t, 0.2);
-    const double y = g.lo.y + std::round(-g.lo.y / g.size) * g.size, z = g.lo.z + std::round(-g.lo.z / g.size) * g.size;
-    for (std::size_t i = static_cast<std::size_t>(o); i < t.points.size(); ++i) t.points[i] += Vec3{0.0, y, z};
+    onto_a_node_line(t, static_cast<std::size_t>(o));
     return t;
 }
 
