@@ -47,6 +47,18 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
     again.retry_missed = 0.0;
+    // One time limit for the optimisation of both runs: the second gets what the first left.
+    const double limit = options.optimizer.time_limit_seconds;
+    if (limit > 0.0) {
+        const double left = limit - (first->report.optimizer ? first->report.optimizer->total_seconds : 0.0);
+        if (left <= 0.0) {
+            first->report.notes.push_back(std::to_string(missed) + " triangles lay more than " + cells +
+                                          " cells from every cell inside the uniform grid; the optimiser's time limit was spent, so the grid "
+                                          "was not refined around them");
+            return first;
+        }
+        again.optimizer.time_limit_seconds = left;
+    }
     auto second = detail::surface_to_hex_once(surface, again);
     const std::string what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell inside the uniform grid";
     if (!second) {
@@ -54,6 +66,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
                                       "): the uniform grid's mesh is kept");
         first->report.stages.push_back(clock.finish("failed"));
         first->report.total_seconds += first->report.stages.back().seconds;
+        first->report.peak_rss_bytes = std::max(first->report.peak_rss_bytes, first->report.stages.back().peak_rss_bytes);
         return first;
     }
     const bool keep_refined = missed_retry_is_better(first->report, second->report, acceptable_minimum);

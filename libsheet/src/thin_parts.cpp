@@ -94,42 +94,59 @@ FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurfa
                 for (int i = std::max(c[0] - 2, 0); i <= std::min(c[0] + 2, nx - 1); ++i)
                     visit(i + static_cast<std::int64_t>(nx) * (j + static_cast<std::int64_t>(ny) * k), i, j, k);
     };
-    // Per triangle, n divisions of its edges (n (n + 3) / 2 + 2 samples with the centre); its
-    // samples start at first[t].
+    // Per triangle: its centre, then rows parallel to its longest edge, from that edge to the
+    // opposite corner, at most half a cell apart, each row's points at most half a cell apart
+    // (the corners among them). About area / (h/2)^2 + a row's worth of points: a sliver costs
+    // its length, not its length squared. Its samples start at first[t].
+    const double spacing = 0.5 * grid.size;
     auto corner = [&](std::size_t t, int c) { return points[static_cast<std::size_t>(triangles[t][static_cast<std::size_t>(c)])]; };
-    std::vector<int> divisions(triangles.size());
+    auto lattice = [&](std::size_t t, auto&& emit) {
+        Vec3 p = corner(t, 0), q = corner(t, 1), o = corner(t, 2);
+        emit((p + q + o) / 3.0);
+        // p -> q the longest edge, o the corner opposite it.
+        if (squared_length(o - q) > squared_length(q - p)) std::swap(p, o);
+        if (squared_length(p - o) > squared_length(q - p)) std::swap(q, o);
+        const double base = length(q - p);
+        const double height = base > 0.0 ? length(cross(q - p, o - p)) / base : 0.0;
+        auto divisions = [&](double span) { return std::isfinite(span) ? static_cast<int>(std::clamp(std::ceil(span / spacing), 1.0, 1e6)) : 1; };
+        const int rows = divisions(height);
+        for (int r = 0; r <= rows; ++r) {
+            const double s = static_cast<double>(r) / rows;
+            const Vec3 from = p + (o - p) * s, to = q + (o - q) * s;
+            const int n = divisions(base * (1.0 - s));
+            for (int k = 0; k <= n; ++k) emit(from + (to - from) * (static_cast<double>(k) / n));
+        }
+    };
     std::vector<std::size_t> first(triangles.size() + 1, 0);
     for (std::size_t t = 0; t < triangles.size(); ++t) {
-        const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-        const double longest = std::max({length(b - a), length(c - b), length(a - c)});
-        const double n = std::ceil(longest / (0.5 * grid.size));
-        divisions[t] = std::isfinite(n) ? static_cast<int>(std::clamp(n, 1.0, 4096.0)) : 1;
-        const std::size_t d = static_cast<std::size_t>(divisions[t]);
-        first[t + 1] = first[t] + (d + 1) * (d + 2) / 2 + 1;
+        std::size_t count = 0;
+        lattice(t, [&count](const Vec3&) { ++count; });
+        first[t + 1] = first[t] + count;
     }
     const std::size_t samples = first.back();
     std::vector<std::int64_t> home(samples, -1);
     std::vector<Vec3> where(samples);
     tbb::parallel_for(std::size_t{0}, triangles.size(), [&](std::size_t t) {
-        const Vec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
-        const int n = divisions[t];
         std::size_t at = first[t];
-        where[at++] = (a + b + c) / 3.0;
-        for (int i = 0; i <= n; ++i)
-            for (int j = 0; i + j <= n; ++j)
-                where[at++] = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
-        for (std::size_t k = first[t]; k < first[t + 1]; ++k) home[k] = cell_holding(grid, where[k]);
+        lattice(t, [&](const Vec3& x) {
+            where[at] = x;
+            home[at] = cell_holding(grid, x);
+            ++at;
+        });
     });
-    // 0: not near the surface, 1: near, to be classified, 2: near and inside.
+    // 0: not near the surface, 1: near, to be classified, 2: near and inside (the low two bits);
+    // 4: a sample's home whose neighbourhood is listed.
     std::vector<std::uint8_t> state(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
     std::vector<std::int64_t> near;
-    for (std::int64_t h : home)
-        if (h >= 0 && state[static_cast<std::size_t>(h)] == 0)
-            around(h, [&](std::int64_t n, int, int, int) {
-                if (state[static_cast<std::size_t>(n)]) return;
-                state[static_cast<std::size_t>(n)] = 1;
-                near.push_back(n);
-            });
+    for (std::int64_t h : home) {
+        if (h < 0 || (state[static_cast<std::size_t>(h)] & 4)) continue;
+        around(h, [&](std::int64_t n, int, int, int) {
+            if (state[static_cast<std::size_t>(n)] & 3) return;
+            state[static_cast<std::size_t>(n)] |= 1;
+            near.push_back(n);
+        });
+        state[static_cast<std::size_t>(h)] |= 4;
+    }
     std::vector<Vec3> centres(near.size());
     for (std::size_t i = 0; i < near.size(); ++i) {
         const auto c = ijk(near[i]);
@@ -137,14 +154,14 @@ FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurfa
     }
     const std::vector<double> w = winding.at(centres, threads);
     for (std::size_t i = 0; i < near.size(); ++i)
-        if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = 2;
+        if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = static_cast<std::uint8_t>((state[static_cast<std::size_t>(near[i])] & 4) | 2);
     std::vector<std::uint8_t> missed(samples, 0);
     tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t s) {
         if (home[s] < 0) return;
         const Vec3 p = where[s];
         bool covered = false;
         around(home[s], [&](std::int64_t n, int i, int j, int k) {
-            if (covered || state[static_cast<std::size_t>(n)] != 2) return;
+            if (covered || (state[static_cast<std::size_t>(n)] & 3) != 2) return;
             // The distance from p to the cube of cell (i, j, k).
             const Vec3 d = (p - grid.lo) / grid.size - Vec3{i + 0.5, j + 0.5, k + 0.5};
             const Vec3 out{std::max(std::abs(d.x) - 0.5, 0.0), std::max(std::abs(d.y) - 0.5, 0.0), std::max(std::abs(d.z) - 0.5, 0.0)};

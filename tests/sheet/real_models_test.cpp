@@ -21,11 +21,12 @@ std::filesystem::path model(const std::string& name) {
 }
 
 // The pipeline with its defaults at `hexes` hexes on the surface in `path`.
-Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes) {
+Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed) {
     auto surface = TriangleSurface::read(path.string());
     if (!surface) return surface.error();
     SurfaceToHexOptions options;
     options.target_hexes = hexes;
+    options.retry_missed = retry_missed;
     return surface_to_hex(*surface, options);
 }
 
@@ -96,11 +97,13 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
 
 // rotor_small.off (genus 1, walls about a cell thick at this size): the optimisation in the mean
 // size left 47 to 51 hexes inverted at 3,000 hexes (clusters crushed against the walls); the second
-// run from the placed nodes, each hex judged in its own size, leaves none, and a note says so.
+// run from the placed nodes, each hex judged in its own size, leaves none, and a note says so. (On
+// the uniform grid only: the refined retry, for the 182 triangles the grid misses at this size, is
+// kept here.)
 TEST(RealCadModel, RotorSmallIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
     const auto path = model("rotor_small.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto result = mesh_model(path, 3000);
+    auto result = mesh_model(path, 3000, 0.0);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     EXPECT_TRUE(check(result->mesh).ok());
     EXPECT_EQ(inverted_hexes(result->mesh), 0u);

@@ -60,7 +60,8 @@ struct SurfaceToHexOptions {
     /// (mark_missed_parts, as refine_missed), the surface is meshed a second time with
     /// refine_missed at this value, and that mesh is kept if it is better (missed_retry_is_better,
     /// with 0.3 as the acceptable minimum);
-    /// a note says which was kept. Only models with such parts pay for the second run. 0: never.
+    /// a note says which was kept. Only models with such parts pay for the second run; the
+    /// optimiser's time limit, if any, covers both runs. 0: never.
     double retry_missed = 1.25;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
     /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget

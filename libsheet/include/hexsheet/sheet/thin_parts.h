@@ -73,7 +73,8 @@ struct ThinRefinement {
 /// angle, it comes within 0.87 cells). Boxes as mark_thin_parts, each grown by a cell: a missed
 /// part joins the part the grid holds there, and its refined cells should reach that far.
 /// Precondition: 0 < reach (beyond two cells it changes nothing). Cost: one winding number per
-/// cell within two cells of a triangle centre or a point, in parallel.
+/// cell within two cells of a sample (about 4 per cell of surface area, and a few per triangle),
+/// in parallel.
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
 
 /// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0) and of
