@@ -52,8 +52,8 @@ int off_keyword(const std::string& word) {
 }
 
 // A binary OFF after its header line: big-endian 32-bit counts, floats and indices (OFF(5)).
-OffFile read_binary_off(const std::string& path, std::ifstream& file, std::uintmax_t size, int extra_floats) {
-    OffFile out;
+SurfaceFile read_binary_off(const std::string& path, std::ifstream& file, std::uintmax_t size, int extra_floats) {
+    SurfaceFile out;
     const std::streamoff start = file.tellg();
     const std::uintmax_t body_at = start < 0 ? size : static_cast<std::uintmax_t>(start);
     std::vector<unsigned char> body(static_cast<std::size_t>(size - std::min(body_at, size)));
@@ -123,8 +123,8 @@ OffFile read_binary_off(const std::string& path, std::ifstream& file, std::uintm
 
 }  // namespace
 
-OffFile read_off(const std::string& path) {
-    OffFile out;
+SurfaceFile read_off(const std::string& path) {
+    SurfaceFile out;
     std::error_code error;
     const std::uintmax_t size = std::filesystem::file_size(path, error);
     std::ifstream file(path, std::ios::binary);

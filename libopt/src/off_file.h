@@ -9,23 +9,11 @@
 // "no triangles"; they are read here too, each value checked against the file.
 #pragma once
 
-#include <array>
-#include <cstdint>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "hexsheet/hex/vec3.h"
+#include "surface_file.h"
 
 namespace hexsheet::opt_detail {
-
-/// What read_off found: the points and the triangles (each face split into a fan from its first
-/// corner) of a sound OFF; `problem` (naming the file and the line or byte) for a broken one.
-struct OffFile {
-    std::vector<Vec3> points;
-    std::vector<std::array<std::int32_t, 3>> triangles;
-    std::optional<std::string> problem;
-};
 
 /// Reads the OFF file at `path`. The header is the first line neither blank nor a comment
 /// ('#'): OFF with the prefixes ST, C, N that OpenMesh knows (nOFF and 4OFF are refused, as
@@ -37,6 +25,6 @@ struct OffFile {
 /// (N: a normal, C: a colour of four, ST: two texture coordinates), and each face's corner count,
 /// its vertex indices and a colour count (0 to 4) with that many values. A file that cannot be
 /// opened gives a problem too.
-OffFile read_off(const std::string& path);
+SurfaceFile read_off(const std::string& path);
 
 }  // namespace hexsheet::opt_detail

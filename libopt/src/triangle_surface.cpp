@@ -1,6 +1,7 @@
 #include "hexsheet/opt/triangle_surface.h"
 
 #include "off_file.h"
+#include "ply_file.h"
 #include "surface_file_checks.h"
 
 // OpenMesh: the IO header before the mesh type, so that the readers are registered with it.
@@ -199,13 +200,12 @@ Result<TriangleSurface> TriangleSurface::read(const std::string& path) {
     // unreadable file apart from one whose content OpenMesh rejects.
     if (!std::ifstream(path, std::ios::binary)) return make_error(ErrorCode::io, path + ": cannot open the file for reading");
     SurfaceArrays arrays;
-    // An OFF is read here (off_file.h); the other formats by OpenMesh.
-    opt_detail::OffFile off;
-    if (extension == ".off") off = opt_detail::read_off(path);
-    if (off.problem) return make_error(ErrorCode::parse, *off.problem);
-    if (extension == ".off") {
-        arrays.points = std::move(off.points);
-        arrays.triangles = std::move(off.triangles);
+    // OFF and PLY are read here (off_file.h, ply_file.h); STL and OBJ by OpenMesh.
+    if (extension == ".off" || extension == ".ply") {
+        opt_detail::SurfaceFile file = extension == ".off" ? opt_detail::read_off(path) : opt_detail::read_ply(path);
+        if (file.problem) return make_error(ErrorCode::parse, *file.problem);
+        arrays.points = std::move(file.points);
+        arrays.triangles = std::move(file.triangles);
     } else {
         auto read = read_with_openmesh(path, extension);
         if (!read.ok()) return read.error();

@@ -450,6 +450,67 @@ std::string binary_ply(bool big_endian, const std::string& count_type, std::int6
     return out;
 }
 
+TEST(TriangleSurface, ReadsBinaryPlyVariantsOpenMeshMisread) {
+    // OpenMesh found a binary body at a fixed offset after the header's last word: a comment line
+    // or a trailing space before end_header shifted it ("no triangles", or not read at all).
+    const std::string good = binary_ply(false, "uchar");
+    const std::size_t body = good.find("end_header\n") + 11;
+    const std::string header = good.substr(0, body), values = good.substr(body);
+    auto with_header = [&](const std::string& from, const std::string& to) {
+        std::string h = header;
+        h.replace(h.find(from), from.size(), to);
+        return h + values;
+    };
+    const std::vector<std::string> variants = {
+        with_header("end_header\n", "comment written by hand\nend_header\n"),
+        with_header("ply\n", "ply\ncomment first\n"),
+        with_header("vertex_indices\n", "vertex_indices \n"),
+        with_header("end_header\n", "end_header \r\n"),
+        with_header("end_header\n", "\nend_header\n"),
+    };
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+        const auto path = temp_path("variant" + std::to_string(i) + ".ply");
+        write_file(path, variants[i]);
+        auto s = TriangleSurface::read(path.string());
+        ASSERT_TRUE(s.ok()) << i << ": " << s.error().message;
+        EXPECT_EQ(s->triangles().size(), 4u) << i;
+        EXPECT_EQ(s->points()[3].z, 1.0) << i;
+    }
+    // Other properties around the ones read: double coordinates after a normal, a face flag and a
+    // texture list before the corners (named vertex_index), an edge element after the faces.
+    std::string file = "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty float nx\nproperty double x\nproperty double y\n"
+                       "property double z\nproperty uchar red\nelement face 4\nproperty uchar flags\nproperty list uchar float texcoord\n"
+                       "property list int uint vertex_index\nelement edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+    auto put = [&file](std::uint64_t bits, int bytes) {
+        for (int k = bytes - 1; k >= 0; --k) file.push_back(static_cast<char>((bits >> (8 * k)) & 0xff));
+    };
+    const double points[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1.5}};
+    for (const auto& p : points) {
+        put(0, 4);
+        for (double x : p) {
+            std::uint64_t bits;
+            std::memcpy(&bits, &x, 8);
+            put(bits, 8);
+        }
+        put(200, 1);
+    }
+    const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (const auto& f : faces) {
+        put(7, 1);
+        put(2, 1), put(0, 4), put(0, 4);
+        put(3, 4);
+        for (int v : f) put(static_cast<std::uint64_t>(v), 4);
+    }
+    put(0, 4), put(1, 4);
+    const auto mixed = temp_path("mixed.ply");
+    write_file(mixed, file);
+    auto m = TriangleSurface::read(mixed.string());
+    ASSERT_TRUE(m.ok()) << m.error().message;
+    ASSERT_EQ(m->triangles().size(), 4u);
+    EXPECT_EQ(m->points()[3].z, 1.5);
+    EXPECT_EQ(m->triangles()[3][2], 3);
+}
+
 TEST(TriangleSurface, ReadRefusesABinaryPlyBodyItsHeaderDoesNotDescribe) {
     // Unbroken, in both byte orders and with either length type, the tetrahedron reads.
     for (bool big : {false, true})
@@ -478,7 +539,7 @@ TEST(TriangleSurface, ReadRefusesABinaryPlyBodyItsHeaderDoesNotDescribe) {
         {binary_ply(false, "int", 3, -1), "face 0 (at byte " + body_at(le_int) + " of the file) names vertex -1, not one of the 4 vertices"},
         {binary_ply(false, "uchar", 3, 0, 5), "face 3 (at byte " + std::to_string(std::stoul(body_at(le_uchar)) + 39) +
                                                   " of the file) declares a list of 3 items, more than the 7 bytes left in the file hold"},
-        {binary_ply(false, "uchar", 3, 0, 60), "the binary body ends within its 4 vertex records (12 bytes each, 40 bytes left at byte " + header_uchar + ")"},
+        {binary_ply(false, "uchar", 3, 0, 60), "vertex 3 (at byte " + std::to_string(std::stoul(header_uchar) + 36) + " of the file) is cut off by the end of the file"},
     };
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const auto path = temp_path("broken_binary" + std::to_string(i) + ".ply");
@@ -509,7 +570,7 @@ TEST(TriangleSurface, ReadRefusesABrokenPlyHeaderNamingTheLine) {
          "line 9 of the PLY header: expected 'end_header' alone on its line, got 'end_header\?\?\?\?\?'"},
         {"ply\nformat ascii 1.0\n" + vertex + "element face,1\nproperty list uchar int vertex_indices\nend_header\n",
          "line 7 of the PLY header: expected 'element NAME COUNT'"},
-        {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" + face + "end_header\n", "fewer than three properties"},
+        {"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" + face + "end_header\n", "no vertex element with x, y and z properties"},
         {"ply\nformat ascii 1.0\n" + vertex + face, "line 9 of the PLY header: unknown keyword '0'"},
     };
     for (std::size_t i = 0; i < cases.size(); ++i) {
