@@ -125,13 +125,9 @@ SurfaceFile read_binary_off(const std::string& path, std::ifstream& file, std::u
 
 SurfaceFile read_off(const std::string& path) {
     SurfaceFile out;
-    std::error_code error;
-    const std::uintmax_t size = std::filesystem::file_size(path, error);
-    std::ifstream file(path, std::ios::binary);
-    if (error || !file) {
-        out.problem = path + ": cannot open the file for reading";
-        return out;
-    }
+    std::ifstream file;
+    std::uintmax_t size = 0;
+    if ((out.problem = open_surface_file(path, file, size))) return out;
     OffLines lines(file);
     std::string line;
     auto at_line = [&] { return path + ": line " + std::to_string(lines.number()); };

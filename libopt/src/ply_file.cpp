@@ -233,13 +233,9 @@ void read_binary_body(const std::string& path, std::ifstream& file, const std::v
 
 SurfaceFile read_ply(const std::string& path) {
     SurfaceFile out;
-    std::error_code error;
-    const std::uintmax_t size = std::filesystem::file_size(path, error);
-    std::ifstream file(path, std::ios::binary);
-    if (error || !file) {
-        out.problem = path + ": cannot open the file for reading";
-        return out;
-    }
+    std::ifstream file;
+    std::uintmax_t size = 0;
+    if ((out.problem = open_surface_file(path, file, size))) return out;
     std::string line;
     int number = 0, vertex_line = 0;
     bool ascii = true, big_endian = false, format = false;
