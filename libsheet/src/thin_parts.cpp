@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace hexsheet {
 
@@ -155,33 +156,43 @@ FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurfa
     const std::vector<double> w = winding.at(centres, threads);
     for (std::size_t i = 0; i < near.size(); ++i)
         if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = static_cast<std::uint8_t>((state[static_cast<std::size_t>(near[i])] & 4) | 2);
+    // Per sample: missed or not, and the nearest cell inside among those around it (-1: none).
     std::vector<std::uint8_t> missed(samples, 0);
+    std::vector<std::int64_t> nearest_held(samples, -1);
     tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t s) {
         if (home[s] < 0) return;
         const Vec3 p = where[s];
-        bool covered = false;
+        double nearest = std::numeric_limits<double>::infinity();
         around(home[s], [&](std::int64_t n, int i, int j, int k) {
-            if (covered || (state[static_cast<std::size_t>(n)] & 3) != 2) return;
-            // The distance from p to the cube of cell (i, j, k).
+            if ((state[static_cast<std::size_t>(n)] & 3) != 2) return;
+            // The distance from p to the cube of cell (i, j, k), in cells.
             const Vec3 d = (p - grid.lo) / grid.size - Vec3{i + 0.5, j + 0.5, k + 0.5};
             const Vec3 out{std::max(std::abs(d.x) - 0.5, 0.0), std::max(std::abs(d.y) - 0.5, 0.0), std::max(std::abs(d.z) - 0.5, 0.0)};
-            covered = length(out) * grid.size < reach;
+            const double distance = length(out);
+            if (distance < nearest) {
+                nearest = distance;
+                nearest_held[s] = n;
+            }
         });
-        missed[s] = !covered;
+        missed[s] = !(nearest * grid.size < reach);
     });
+    // A missed sample flags its own cell and the nearest cell inside around it: where a missed
+    // part joins the part the grid holds, its box then reaches into that part, and the part's
+    // refined cells join the coarse solid there (a box a cell short of it left the refined tip of
+    // blob-closed's spike an island, dropped).
     FlaggedCells out;
     out.triangles.assign(triangles.size(), 0);
     for (std::size_t t = 0; t < triangles.size(); ++t)
         for (std::size_t k = first[t]; k < first[t + 1]; ++k)
             if (missed[k]) {
                 out.cells.push_back(home[k]);
+                if (nearest_held[k] >= 0) out.cells.push_back(nearest_held[k]);
                 out.triangles[t] = 1;
             }
     return out;
 }
 
-// The boxes around the cells `cell_of` holds (per triangle, -1 for none), each grown by `margin`
-// cells, and their marks.
+// The boxes around the cells `flagged` lists, each grown by `margin` cells, and their marks.
 ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& surface, const FlaggedCells& flagged, int margin) {
     ThinPartMarks out;
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;

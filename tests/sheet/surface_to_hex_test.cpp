@@ -167,6 +167,7 @@ TEST(SurfaceToHex, NodesShortOfASpikeAreLetOffTheSurface) {
     options.quality_floor = 0.0;
     options.correct_volume = false;
     options.threads = 1;
+    options.retry_missed = 0.0;  // no refined retry, which brings the mesh to the tip another way
     options.loosen_reach = 0.0;
     auto plain = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "hexsheet/hex/quality_hex.h"
@@ -99,17 +100,22 @@ TEST(ThinParts, WhatAUniformGridMissesIsFoundAndWhatItHoldsIsNot) {
     EXPECT_LT(m.thin_samples, model.triangles.size() / 2);
     EXPECT_EQ(m.boxes, 1u);
     std::size_t marked = 0;
+    double lowest = 1e9;
     for (int k = 0; k <= g.nz; ++k)
         for (int j = 0; j <= g.ny; ++j)
             for (int i = 0; i <= g.nx; ++i)
                 if (m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))]) {
                     ++marked;
                     const Vec3 node = g.lo + Vec3{double(i), double(j), double(k)} * g.size;
-                    // The box reaches a cell past the last missed sample, towards the ball.
-                    EXPECT_GT(node.x, 0.7) << "a node marked on the ball";
+                    lowest = std::min(lowest, node.x);
                     EXPECT_LT(std::max(std::abs(node.y), std::abs(node.z)), 0.6) << "a node marked far from the needle";
                 }
     EXPECT_GT(marked, 0u);
+    // The grid's nodes lie at x = ..., 0.5, 0.7, 0.9, ...: the ball's cells on the needle's axis
+    // end at 0.9 (the next one's centre, x = 1, lies outside). The box reaches into the cells the
+    // grid holds by one cell and its margin, down to 0.5, and not further onto the ball.
+    EXPECT_LT(lowest, 0.71) << "the box stops short of the cells the grid holds";
+    EXPECT_GT(lowest, 0.49) << "the box reaches far onto the ball";
     std::vector<std::uint8_t> closed = m.marks;
     EXPECT_EQ(close_refinement_marks(g.nx, g.ny, g.nz, closed), 0u);
     // A disc thinner than the cells that the grid's centres still hold is thin but not missed.
@@ -161,9 +167,10 @@ TEST(ThinParts, TheApexOfASpikeOfLongTrianglesIsFoundAndItsBoxReachesWhatTheGrid
                     highest = std::max(highest, x);
                 }
     EXPECT_GE(highest, 2.0) << "the apex's cell";
-    // Down the spike to where the grid holds it (a cell from the ball), not onto the ball.
-    EXPECT_LT(lowest, 1.4);
-    EXPECT_GT(lowest, 0.6);
+    // Down the spike into the ball's cells that the grid holds (they end at x = 0.9, as the
+    // needle's), by a cell and the box's margin, and not further.
+    EXPECT_LT(lowest, 0.71) << "the box stops short of the cells the grid holds";
+    EXPECT_GT(lowest, 0.49) << "the box reaches far onto the ball";
 }
 
 TEST(SurfaceToHex, TheRefinedRetryBringsTheMeshToTheApexOfASpike) {
@@ -183,6 +190,30 @@ TEST(SurfaceToHex, TheRefinedRetryBringsTheMeshToTheApexOfASpike) {
     EXPECT_EQ(retried->report.quality.inverted, 0u);
     test::expect_valid(retried->mesh, "ball with a spike, retried on a refined grid");
     EXPECT_LT(retried->report.fidelity.surface_to_mesh, 0.6 * uniform->report.fidelity.surface_to_mesh);
+}
+
+TEST(SurfaceToHex, TheRefinedRetrySharesTheOptimisersTimeLimit) {
+    const TriangleSurface surface = surface_of(ball_with_a_spike());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.retry_missed = 1.25;
+    // A limit the first run's optimisation spends at once: nothing is left for a second run.
+    options.optimizer.time_limit_seconds = 1e-9;
+    auto spent = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(spent)) << spent.error().message;
+    EXPECT_EQ(spent->report.refined_cells, 0u);
+    EXPECT_GT(spent->report.missed_triangles, 0u);
+    const auto& notes = spent->report.notes;
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return n.find("time limit was spent") != std::string::npos; }));
+    test::expect_valid(spent->mesh, "ball with a spike, the time limit spent");
+    // A limit with room left: the retry runs within what the first run left of it.
+    options.optimizer.time_limit_seconds = 600.0;
+    auto roomy = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(roomy)) << roomy.error().message;
+    EXPECT_GT(roomy->report.refined_cells, 0u);
+    EXPECT_FALSE(std::any_of(roomy->report.notes.begin(), roomy->report.notes.end(),
+                             [](const std::string& n) { return n.find("time limit was spent") != std::string::npos; }));
 }
 
 // A thin disc above two balls with a narrow gap between them: two boxes to refine. The disc's box

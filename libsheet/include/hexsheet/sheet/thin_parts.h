@@ -70,8 +70,9 @@ struct ThinRefinement {
 /// counts triangles): the parts of the surface a uniform grid at this size
 /// would miss (a tail, a finger, an antler's tip thinner than a cell), and nothing where the
 /// grid's solid reaches the surface, however thin the part is there (on a flat stretch, at any
-/// angle, it comes within 0.87 cells). Boxes as mark_thin_parts, each grown by a cell: a missed
-/// part joins the part the grid holds there, and its refined cells should reach that far.
+/// angle, it comes within 0.87 cells). Boxes as mark_thin_parts around those cells and, for each
+/// missed sample, the nearest cell inside within two cells of it, each box grown by a cell: a
+/// missed part joins the part the grid holds there, and its refined cells must reach into it.
 /// Precondition: 0 < reach (beyond two cells it changes nothing). Cost: one winding number per
 /// cell within two cells of a sample (about 4 per cell of surface area, and a few per triangle),
 /// in parallel.
