@@ -207,9 +207,10 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--retry-missed", options->retry_missed,
-                        "On a uniform grid: when it misses parts of the surface by more than this many cells (as --refine-missed), mesh "
-                        "again with the grid refined there and keep that mesh if it leaves fewer hexes inverted, or as many and is closer "
-                        "to the surface without its minimum scaled Jacobian falling below both the first's and 0.3 (0: never)")
+                        "On a uniform grid: when it misses parts of the surface by more than this many cells (as --refine-missed) or "
+                        "leaves hexes inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
+                        "inverted, or as many and is closer to the surface without its minimum scaled Jacobian falling below both the "
+                        "first's and 0.3 (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--refine-budget", options->refine_budget,

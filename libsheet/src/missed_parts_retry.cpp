@@ -1,14 +1,17 @@
 // surface_to_hex: the pipeline, run a second time on a grid refined where the first run's
-// uniform grid missed parts of the surface (a tail thinner than a cell), keeping the better mesh.
+// uniform grid missed parts of the surface (a tail thinner than a cell) or left hexes inverted (a
+// wall about a cell thick), keeping the better mesh.
 #include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
+#include <vector>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
 
+#include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/sheet/surface_to_hex.h"
 #include "stage_clock.h"
 #include "surface_to_hex_once.h"
@@ -27,17 +30,28 @@ bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHe
 }
 
 Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {
-    const bool uniform = !options.background && options.keep == KeepSides::inside && options.refine_thin <= 0.0 && options.refine_missed <= 0.0;
+    const bool uniform = !options.background && options.keep == KeepSides::inside && options.refine_thin <= 0.0 && options.refine_missed <= 0.0 &&
+                         options.refine_at.empty();
     SurfaceToHexOptions first_options = options;
     if (!uniform) first_options.retry_missed = 0.0;
     auto first = detail::surface_to_hex_once(surface, first_options);
-    if (!first || first->report.missed_triangles == 0) return first;
-
+    if (!first || !uniform || options.retry_missed <= 0.0) return first;
+    // Where the uniform grid failed: the hexes it left inverted, by their centres.
+    std::vector<Vec3> inverted_at;
+    for (Cell c : first->mesh.cells())
+        if (const auto p = first->mesh.cell_points(c); hex_scaled_jacobian(p) <= 0.0) {
+            Vec3 centre{0.0, 0.0, 0.0};
+            for (const Vec3& x : p) centre += x / 8.0;
+            inverted_at.push_back(centre);
+        }
     const std::size_t missed = first->report.missed_triangles;
+    if (missed == 0 && inverted_at.empty()) return first;
+
     const std::string cells = std::to_string(options.retry_missed);
-    if (options.progress)
-        options.progress("retry: " + std::to_string(missed) + " triangles lie more than " + cells +
-                         " cells from every cell inside the uniform grid: meshing again with the grid refined around them");
+    std::string what;
+    if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell inside the uniform grid";
+    if (!inverted_at.empty()) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted_at.size()) + " hexes inverted";
+    if (options.progress) options.progress("retry: " + what + ": meshing again with the grid refined around them");
 #if defined(__GLIBC__)
     // The first run's freed memory goes back to the system before the second run's peak: else the
     // process's peak counts it twice.
@@ -46,21 +60,19 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     const detail::StageClock clock("refined retry");
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
+    again.refine_at = std::move(inverted_at);
     again.retry_missed = 0.0;
     // One time limit for the optimisation of both runs: the second gets what the first left.
     const double limit = options.optimizer.time_limit_seconds;
     if (limit > 0.0) {
         const double left = limit - (first->report.optimizer ? first->report.optimizer->total_seconds : 0.0);
         if (left <= 0.0) {
-            first->report.notes.push_back(std::to_string(missed) + " triangles lay more than " + cells +
-                                          " cells from every cell inside the uniform grid; the optimiser's time limit was spent, so the grid "
-                                          "was not refined around them");
+            first->report.notes.push_back(what + "; the optimiser's time limit was spent, so the grid was not refined around them");
             return first;
         }
         again.optimizer.time_limit_seconds = left;
     }
     auto second = detail::surface_to_hex_once(surface, again);
-    const std::string what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell inside the uniform grid";
     if (!second) {
         first->report.notes.push_back(what + "; meshing again with the grid refined around them failed (" + second.error().message +
                                       "): the uniform grid's mesh is kept");

@@ -74,10 +74,14 @@ std::vector<double> shortest_incident_edge(const HexMesh& mesh) {
 }
 
 // Which parts the grid is refined around (refine_thin, refine_missed), for the progress line.
-std::string refined_where(double thin, double missed) {
+std::string refined_where(double thin, double missed, std::size_t triangles, std::size_t points) {
     std::string text;
-    if (thin > 0.0) text = "in parts thinner than " + std::to_string(thin) + " cells";
-    if (missed > 0.0) text += (text.empty() ? "" : " or ") + std::string("a uniform grid misses by more than ") + std::to_string(missed) + " cells";
+    if (triangles > 0) {
+        text = "the " + count_text(triangles) + " triangles ";
+        if (thin > 0.0) text += "in parts thinner than " + std::to_string(thin) + " cells";
+        if (missed > 0.0) text += (thin > 0.0 ? " or " : "") + std::string("a uniform grid misses by more than ") + std::to_string(missed) + " cells";
+    }
+    if (points > 0) text += (text.empty() ? "" : " and ") + count_text(points) + " points given (refine_at)";
     return text;
 }
 
@@ -424,9 +428,9 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
     std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
-    const bool refine = options.refine_thin > 0.0 || options.refine_missed > 0.0;
+    const bool refine = options.refine_thin > 0.0 || options.refine_missed > 0.0 || !options.refine_at.empty();
     if (refine && (options.background || options.keep == KeepSides::both))
-        report.notes.push_back("the grid is not refined around thin parts (refine_thin, refine_missed) with a given background or both sides kept");
+        report.notes.push_back("the grid is not refined around thin parts (refine_thin, refine_missed, refine_at) with a given background or both sides kept");
     if (options.background) {
         mesh = *options.background;
         report.size = mean_edge_length(mesh);
@@ -446,7 +450,7 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
         const bool banded = options.keep == KeepSides::inside && options.grid_band > 0.0;
         if (refine && options.keep == KeepSides::inside) {
             auto adaptive = make_adaptive_grid(diag.box_min, diag.box_max, volume, diag.area, *surface, winding.value(), grid_options,
-                                               ThinRefinement{options.refine_thin, options.refine_budget, options.refine_missed},
+                                               ThinRefinement{options.refine_thin, options.refine_budget, options.refine_missed, options.refine_at},
                                                options.threads, say, banded ? &band : nullptr);
             if (!adaptive) return adaptive.error();
             report.size = adaptive->grid.size;
@@ -460,8 +464,8 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                 transition_of = std::move(adaptive->refined->transition_of);
                 mesh = std::move(adaptive->refined->mesh);
                 say("grid: " + count_text(report.refined_cells) + " cubes split in 27 and " + count_text(report.transition_cells) +
-                    " graded around them, in " + count_text(adaptive->thin.boxes) + " boxes around the " + count_text(adaptive->thin.thin_samples) +
-                    " triangles " + refined_where(options.refine_thin, options.refine_missed));
+                    " graded around them, in " + count_text(adaptive->thin.boxes) + " boxes around " +
+                    refined_where(options.refine_thin, options.refine_missed, adaptive->thin.thin_samples, options.refine_at.size()));
             } else {
                 mesh = std::move(adaptive->grid.mesh);
             }

@@ -305,7 +305,9 @@ ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSur
     flagged.triangles.assign(surface.triangles().size(), 0);
     if (refinement.thin_cells > 0.0) flagged.add(thin_sample_cells(grid, surface, refinement.thin_cells * grid.size));
     if (refinement.missed_cells > 0.0) flagged.add(missed_sample_cells(grid, surface, winding, refinement.missed_cells * grid.size, threads));
-    return boxes_around(grid, surface, flagged, refinement.missed_cells > 0.0 ? missed_margin : 0);
+    for (const Vec3& p : refinement.points)
+        if (const std::int64_t cell = cell_holding(grid, p); cell >= 0) flagged.cells.push_back(cell);
+    return boxes_around(grid, surface, flagged, refinement.missed_cells > 0.0 || !refinement.points.empty() ? missed_margin : 0);
 }
 
 std::size_t ThinBox::cells() const {

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/sheet/surface_to_hex.h"
@@ -192,6 +194,46 @@ TEST(SurfaceToHex, TheRefinedRetryBringsTheMeshToTheApexOfASpike) {
     EXPECT_LT(retried->report.fidelity.surface_to_mesh, 0.6 * uniform->report.fidelity.surface_to_mesh);
 }
 
+// A square plate 1 wide and 0.13 thick, turned 0.5 about x and then 0.3 about y: at cells of 0.1
+// a wall about a cell thick at an angle to the grid, which leaves a hex inverted (one thread).
+TriangleArrays slanted_plate() {
+    TriangleArrays t;
+    const double ca = std::cos(0.5), sa = std::sin(0.5), cb = std::cos(0.3), sb = std::sin(0.3);
+    for (double x : {-0.5, 0.5})
+        for (double y : {-0.5, 0.5})
+            for (double z : {-0.065, 0.065}) {
+                const double y1 = y * ca - z * sa, z1 = y * sa + z * ca;
+                t.points.push_back({x * cb + z1 * sb, y1, -x * sb + z1 * cb});
+            }
+    // Corner 4x + 2y + z; each side as two triangles, outward.
+    for (const std::array<std::int32_t, 4>& q : std::vector<std::array<std::int32_t, 4>>{
+             {0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}) {
+        t.triangles.push_back({q[0], q[1], q[2]});
+        t.triangles.push_back({q[0], q[2], q[3]});
+    }
+    return t;
+}
+
+TEST(SurfaceToHex, TheRefinedRetryRunsWhereTheUniformGridLeftHexesInverted) {
+    const TriangleSurface surface = surface_of(slanted_plate());
+    SurfaceToHexOptions options;
+    options.size = 0.1;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    ASSERT_GT(uniform->report.quality.inverted, 0u) << "the case needs a mesh left inverted";
+    options.retry_missed = 1.25;
+    auto retried = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(retried)) << retried.error().message;
+    const auto& notes = retried->report.notes;
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) {
+        return n.find("hexes inverted: the grid refined around them gave") != std::string::npos;
+    })) << (notes.empty() ? std::string() : notes.back());
+    // Whichever run is kept leaves no more inverted than the uniform grid's.
+    EXPECT_LE(retried->report.quality.inverted, uniform->report.quality.inverted) << notes.back();
+}
+
 TEST(SurfaceToHex, TheRefinedRetrySharesTheOptimisersTimeLimit) {
     const TriangleSurface surface = surface_of(ball_with_a_spike());
     SurfaceToHexOptions options;
@@ -230,6 +272,54 @@ TriangleArrays disc_over_a_gap() {
     append(right, {1.03, 0, 0});
     append(top, {0, 0, 2.0});
     return t;
+}
+
+TEST(ThinParts, GivenPointsAreRefinedAroundInABoxOfTheirOwn) {
+    // A ball the grid holds well: nothing thin, nothing missed; a point given inside it gets the
+    // cells around its own cell refined, and only those.
+    const TriangleArrays model = cases::icosphere(3, 1.0);
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    const BackgroundGrid g = grid_around(model, 0.2);
+    ThinRefinement refinement;
+    refinement.thin_cells = 0.0;
+    refinement.missed_cells = 1.25;
+    ASSERT_EQ(mark_parts_to_refine(g, surface, winding, refinement, 1).boxes, 0u) << "the case needs a ball with nothing to refine";
+    const Vec3 point{0.55, -0.25, 0.1};
+    refinement.points = {point};
+    const ThinPartMarks m = mark_parts_to_refine(g, surface, winding, refinement, 1);
+    EXPECT_EQ(m.boxes, 1u);
+    EXPECT_EQ(m.thin_samples, 0u);
+    // The point's cell and one more on each side: 3 x 3 x 3 cells, their 4 x 4 x 4 nodes.
+    EXPECT_EQ(m.marked_cells, 27u);
+    std::size_t marked = 0;
+    for (int k = 0; k <= g.nz; ++k)
+        for (int j = 0; j <= g.ny; ++j)
+            for (int i = 0; i <= g.nx; ++i)
+                if (m.marks[static_cast<std::size_t>(i + (g.nx + 1) * (j + (g.ny + 1) * k))]) {
+                    ++marked;
+                    const Vec3 node = g.lo + Vec3{double(i), double(j), double(k)} * g.size;
+                    const Vec3 d = node - point;
+                    EXPECT_LE(std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}), 2.0 * g.size + 1e-9) << "a node marked far from the point";
+                }
+    EXPECT_EQ(marked, 64u);
+    // A point outside the grid adds nothing.
+    refinement.points = {Vec3{50.0, 0.0, 0.0}};
+    EXPECT_EQ(mark_parts_to_refine(g, surface, winding, refinement, 1).boxes, 0u);
+}
+
+TEST(SurfaceToHex, TheGridIsRefinedAroundGivenPoints) {
+    const TriangleSurface surface = surface_of(cases::icosphere(3, 1.0));
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.refine_at = {Vec3{0.55, -0.25, 0.1}};
+    auto result = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_EQ(result->report.refined_cells, 27u);
+    EXPECT_GT(result->report.transition_cells, 0u);
+    EXPECT_EQ(result->report.quality.inverted, 0u);
+    test::expect_valid(result->mesh, "ball refined around a point");
 }
 
 TEST(ThinParts, TheBudgetKeepsTheBoxesWorthMostPerHex) {

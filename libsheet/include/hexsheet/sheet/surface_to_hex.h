@@ -55,11 +55,15 @@ struct SurfaceToHexOptions {
     /// (mark_missed_parts: a tail or an antler's tip thinner than a cell). 0: not. Experimental:
     /// docs/benchmarks.md.
     double refine_missed = 0.0;
+    /// The grid is 3-refined, as with refine_thin, around the cells holding these points too (the
+    /// retry puts there the hexes a run on the uniform grid left inverted). Empty: not.
+    std::vector<Vec3> refine_at;
     /// On a uniform grid of its own sizing (no background given, the inside kept, no refinement
     /// asked for): when the grid misses parts of the surface by more than this many cells
-    /// (mark_missed_parts, as refine_missed), the surface is meshed a second time with
-    /// refine_missed at this value, and that mesh is kept if it is better (missed_retry_is_better,
-    /// with 0.3 as the acceptable minimum);
+    /// (mark_missed_parts, as refine_missed), or the mesh has hexes left inverted, the surface is
+    /// meshed a second time with refine_missed at this value and refine_at the inverted hexes'
+    /// centres, and that mesh is kept if it is better (missed_retry_is_better, with 0.3 as the
+    /// acceptable minimum);
     /// a note says which was kept. Only models with such parts pay for the second run; the
     /// optimiser's time limit, if any, covers both runs. 0: never.
     double retry_missed = 1.25;

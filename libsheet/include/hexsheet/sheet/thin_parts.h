@@ -62,6 +62,7 @@ struct ThinRefinement {
     double thin_cells = 1.0;    ///< refine where the solid or a gap is thinner than this many cells; 0: not by thickness
     double budget = 0.0;        ///< hexes the refinement may add, as a share of the target; 0 or less: no limit
     double missed_cells = 0.0;  ///< refine where the grid would miss the surface by more than this many cells (mark_missed_parts); 0: not
+    std::vector<Vec3> points;   ///< refine around the cells holding these points too (where an earlier run left hexes inverted)
 };
 
 /// Finds the grid cells holding a triangle's centre or corner that no grid cell with its centre
@@ -78,9 +79,10 @@ struct ThinRefinement {
 /// in parallel.
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
 
-/// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0) and of
-/// mark_missed_parts (at refinement.missed_cells cells, if above 0) together, in boxes (grown by
-/// a cell, as mark_missed_parts', when missed parts are sought).
+/// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0), of
+/// mark_missed_parts (at refinement.missed_cells cells, if above 0) and those holding
+/// refinement.points together, in boxes (grown by a cell, as mark_missed_parts', when missed parts
+/// or points are given). The points' cells add no triangles to thin_samples.
 ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
                                    const ThinRefinement& refinement, int threads);
 
