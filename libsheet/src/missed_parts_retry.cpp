@@ -34,23 +34,25 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
                          options.refine_at.empty();
     SurfaceToHexOptions first_options = options;
     if (!uniform) first_options.retry_missed = 0.0;
-    auto first = detail::surface_to_hex_once(surface, first_options);
+    std::vector<Vec3> refine_at;  // the cells to refine around for the parts the first solid misses
+    auto first = detail::surface_to_hex_once(surface, first_options, &refine_at);
     if (!first || !uniform || options.retry_missed <= 0.0) return first;
-    // Where the uniform grid failed: the hexes it left inverted, by their centres.
-    std::vector<Vec3> inverted_at;
+    // Where else the uniform grid failed: the hexes it left inverted, by their centres.
+    std::size_t inverted = 0;
     for (Cell c : first->mesh.cells())
         if (const auto p = first->mesh.cell_points(c); hex_scaled_jacobian(p) <= 0.0) {
             Vec3 centre{0.0, 0.0, 0.0};
             for (const Vec3& x : p) centre += x / 8.0;
-            inverted_at.push_back(centre);
+            refine_at.push_back(centre);
+            ++inverted;
         }
     const std::size_t missed = first->report.missed_triangles;
-    if (missed == 0 && inverted_at.empty()) return first;
+    if (missed == 0 && inverted == 0) return first;
 
     const std::string cells = std::to_string(options.retry_missed);
     std::string what;
-    if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell inside the uniform grid";
-    if (!inverted_at.empty()) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted_at.size()) + " hexes inverted";
+    if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell of the uniform grid's solid";
+    if (inverted > 0) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted) + " hexes inverted";
     if (options.progress) options.progress("retry: " + what + ": meshing again with the grid refined around them");
 #if defined(__GLIBC__)
     // The first run's freed memory goes back to the system before the second run's peak: else the
@@ -60,7 +62,7 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     const detail::StageClock clock("refined retry");
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
-    again.refine_at = std::move(inverted_at);
+    again.refine_at = std::move(refine_at);
     again.retry_missed = 0.0;
     // One time limit for the optimisation of both runs: the second gets what the first left.
     const double limit = options.optimizer.time_limit_seconds;

@@ -360,7 +360,7 @@ std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<con
 
 }  // namespace
 
-Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& input, const SurfaceToHexOptions& options) {
+Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& input, const SurfaceToHexOptions& options, std::vector<Vec3>* missed_points) {
     const auto t0 = std::chrono::steady_clock::now();
     auto say = [&](const std::string& line) {
         if (options.progress) options.progress(line);
@@ -428,6 +428,8 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
     std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
+    // A uniform grid's shape (no cells), where the parts its solid misses are sought (retry_missed).
+    std::optional<BackgroundGrid> seek_missed;
     const bool refine = options.refine_thin > 0.0 || options.refine_missed > 0.0 || !options.refine_at.empty();
     if (refine && (options.background || options.keep == KeepSides::both))
         report.notes.push_back("the grid is not refined around thin parts (refine_thin, refine_missed, refine_at) with a given background or both sides kept");
@@ -473,9 +475,16 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
             auto grid = make_background_grid(diag.box_min, diag.box_max, volume, diag.area, grid_options, banded ? &band : nullptr);
             if (!grid) return grid.error();
             report.size = grid->size;
-            if (options.retry_missed > 0.0 && options.keep == KeepSides::inside)
-                report.missed_triangles = mark_missed_parts(*grid, *surface, winding.value(), options.retry_missed * grid->size, options.threads).thin_samples;
             mesh = std::move(grid->mesh);
+            if (options.retry_missed > 0.0 && options.keep == KeepSides::inside) {
+                seek_missed.emplace();
+                seek_missed->nx = grid->nx;
+                seek_missed->ny = grid->ny;
+                seek_missed->nz = grid->nz;
+                seek_missed->size = grid->size;
+                seek_missed->lo = grid->lo;
+                seek_missed->hi = grid->hi;
+            }
             const std::size_t box_cells = static_cast<std::size_t>(grid->nx) * static_cast<std::size_t>(grid->ny) * static_cast<std::size_t>(grid->nz);
             say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
                 std::to_string(grid->size) + (banded ? ", " + count_text(mesh.cell_count()) + " of the " + count_text(box_cells) + " in or near the surface built" : ""));
@@ -559,6 +568,22 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
         if (pockets > 0)
             report.notes.push_back(count_text(pockets) + " pocket(s) of " + count_text(pocket_hexes) +
                                    " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
+    }
+    if (seek_missed) {
+        // What the solid misses, as it stands after the repair and the islands' removal: a part
+        // held only by an island that was dropped (dino's claws at 120k) counts.
+        const BackgroundGrid& g = *seek_missed;
+        std::vector<std::uint8_t> held(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(g.nz), 0);
+        for (Cell c : mesh.cells()) {
+            if (!inside[static_cast<std::size_t>(c.idx())]) continue;
+            const Vec3 x = (mesh.cell_centre(c) - g.lo) / g.size;
+            const int i = static_cast<int>(std::floor(x.x)), j = static_cast<int>(std::floor(x.y)), k = static_cast<int>(std::floor(x.z));
+            if (i < 0 || j < 0 || k < 0 || i >= g.nx || j >= g.ny || k >= g.nz) continue;
+            held[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(k))] = 1;
+        }
+        MissedParts missed = missed_parts_of_solid(g, *surface, held, options.retry_missed * g.size, options.threads);
+        report.missed_triangles = missed.triangles;
+        if (missed_points) *missed_points = std::move(missed.points);
     }
     std::vector<Cell> solid = cells_where(mesh, inside, true);
     if (solid.empty()) return make_error(ErrorCode::invalid, "the manifold repair left no hex inside the surface");

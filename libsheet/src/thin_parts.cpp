@@ -80,8 +80,10 @@ constexpr int missed_margin = 1;
 // their centres, well down its sides, are held, and the samples along its edges carry the boxes
 // down to the part the grid holds (blob-closed at 120k: 4.6 cells short). Each cell centre's
 // winding number is taken once.
-FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach,
-                                 int threads) {
+// The cells held are those with their centre inside the surface (`winding`), or, with `held`
+// given (per cell i + nx (j + ny k)), those it marks.
+FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber* winding, double reach,
+                                 int threads, const std::vector<std::uint8_t>* held = nullptr) {
     const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
     const auto points = surface.points();
     const auto triangles = surface.triangles();
@@ -148,14 +150,20 @@ FlaggedCells missed_sample_cells(const BackgroundGrid& grid, const TriangleSurfa
         });
         state[static_cast<std::size_t>(h)] |= 4;
     }
-    std::vector<Vec3> centres(near.size());
-    for (std::size_t i = 0; i < near.size(); ++i) {
-        const auto c = ijk(near[i]);
-        centres[i] = grid.lo + Vec3{c[0] + 0.5, c[1] + 0.5, c[2] + 0.5} * grid.size;
+    auto hold = [&](std::size_t i) { state[static_cast<std::size_t>(near[i])] = static_cast<std::uint8_t>((state[static_cast<std::size_t>(near[i])] & 4) | 2); };
+    if (held) {
+        for (std::size_t i = 0; i < near.size(); ++i)
+            if ((*held)[static_cast<std::size_t>(near[i])]) hold(i);
+    } else {
+        std::vector<Vec3> centres(near.size());
+        for (std::size_t i = 0; i < near.size(); ++i) {
+            const auto c = ijk(near[i]);
+            centres[i] = grid.lo + Vec3{c[0] + 0.5, c[1] + 0.5, c[2] + 0.5} * grid.size;
+        }
+        const std::vector<double> w = winding->at(centres, threads);
+        for (std::size_t i = 0; i < near.size(); ++i)
+            if (w[i] > 0.5) hold(i);
     }
-    const std::vector<double> w = winding.at(centres, threads);
-    for (std::size_t i = 0; i < near.size(); ++i)
-        if (w[i] > 0.5) state[static_cast<std::size_t>(near[i])] = static_cast<std::uint8_t>((state[static_cast<std::size_t>(near[i])] & 4) | 2);
     // Per sample: missed or not, and the nearest cell inside among those around it (-1: none).
     std::vector<std::uint8_t> missed(samples, 0);
     std::vector<std::int64_t> nearest_held(samples, -1);
@@ -296,7 +304,22 @@ ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface&
 }
 
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads) {
-    return boxes_around(grid, surface, missed_sample_cells(grid, surface, winding, reach, threads), missed_margin);
+    return boxes_around(grid, surface, missed_sample_cells(grid, surface, &winding, reach, threads), missed_margin);
+}
+
+MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::uint8_t>& held, double reach,
+                                  int threads) {
+    const FlaggedCells flagged = missed_sample_cells(grid, surface, nullptr, reach, threads, &held);
+    MissedParts out;
+    for (std::uint8_t f : flagged.triangles) out.triangles += f;
+    std::vector<std::int64_t> cells = flagged.cells;
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    const std::int64_t nx = grid.nx, nxy = static_cast<std::int64_t>(grid.nx) * grid.ny;
+    for (std::int64_t cell : cells)
+        out.points.push_back(grid.lo + Vec3{static_cast<double>(cell % nx) + 0.5, static_cast<double>((cell / nx) % grid.ny) + 0.5,
+                                            static_cast<double>(cell / nxy) + 0.5} * grid.size);
+    return out;
 }
 
 ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding,
@@ -304,7 +327,7 @@ ThinPartMarks mark_parts_to_refine(const BackgroundGrid& grid, const TriangleSur
     FlaggedCells flagged;
     flagged.triangles.assign(surface.triangles().size(), 0);
     if (refinement.thin_cells > 0.0) flagged.add(thin_sample_cells(grid, surface, refinement.thin_cells * grid.size));
-    if (refinement.missed_cells > 0.0) flagged.add(missed_sample_cells(grid, surface, winding, refinement.missed_cells * grid.size, threads));
+    if (refinement.missed_cells > 0.0) flagged.add(missed_sample_cells(grid, surface, &winding, refinement.missed_cells * grid.size, threads));
     for (const Vec3& p : refinement.points)
         if (const std::int64_t cell = cell_holding(grid, p); cell >= 0) flagged.cells.push_back(cell);
     return boxes_around(grid, surface, flagged, refinement.missed_cells > 0.0 || !refinement.points.empty() ? missed_margin : 0);

@@ -182,8 +182,9 @@ struct SurfaceToHexReport {
     std::size_t background_hexes = 0;  ///< hexes of the background built (with grid_band, those in or near the surface)
     std::size_t refined_cells = 0;     ///< grid cells split into 27 at thin parts (refine_thin)
     std::size_t transition_cells = 0;  ///< grid cells graded around them
-    /// Triangles the uniform grid missed by more than retry_missed cells (0 where not sought); the
-    /// report is of the run kept, refined or not.
+    /// Triangles the uniform grid's solid (repaired, its islands dropped) missed by more than
+    /// retry_missed cells (0 where not sought: missed_parts_of_solid); the report is of the run
+    /// kept, refined or not.
     std::size_t missed_triangles = 0;
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair

@@ -79,6 +79,20 @@ struct ThinRefinement {
 /// in parallel.
 ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurface& surface, const WindingNumber& winding, double reach, int threads);
 
+/// What a solid made of grid cells misses of the surface (missed_parts_of_solid).
+struct MissedParts {
+    std::size_t triangles = 0;  ///< triangles with a sample missed
+    std::vector<Vec3> points;   ///< centres of the cells to refine around: the missed samples' and the nearest held cell's of each
+};
+
+/// As mark_missed_parts, but with the cells the solid holds given (`held`, per grid cell
+/// i + nx (j + ny k), nonzero: in the solid, after its repair and the removal of its islands)
+/// instead of judged by the winding number at their centres: a part held only by an island that
+/// was dropped, or by cells moved out, counts as missed. Returns the cells' centres, for
+/// ThinRefinement::points on another grid. Cost: no winding number.
+MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::uint8_t>& held, double reach,
+                                  int threads);
+
 /// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0), of
 /// mark_missed_parts (at refinement.missed_cells cells, if above 0) and those holding
 /// refinement.points together, in boxes (grown by a cell, as mark_missed_parts', when missed parts
