@@ -37,10 +37,11 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     std::vector<Vec3> refine_at;  // the cells to refine around for the parts the first solid misses
     auto first = detail::surface_to_hex_once(surface, first_options, &refine_at);
     if (!first || !uniform || options.retry_missed <= 0.0) return first;
-    // Where else the uniform grid failed: the hexes it left inverted, by their centres.
+    // Where else the uniform grid failed: the hexes its optimised mesh left inverted, by their
+    // centres (a mesh not optimised is tangled by design).
     std::size_t inverted = 0;
     for (Cell c : first->mesh.cells())
-        if (const auto p = first->mesh.cell_points(c); hex_scaled_jacobian(p) <= 0.0) {
+        if (const auto p = first->mesh.cell_points(c); options.optimize && hex_scaled_jacobian(p) <= 0.0) {
             Vec3 centre{0.0, 0.0, 0.0};
             for (const Vec3& x : p) centre += x / 8.0;
             refine_at.push_back(centre);

@@ -234,6 +234,20 @@ TEST(SurfaceToHex, TheRefinedRetryRunsWhereTheUniformGridLeftHexesInverted) {
     EXPECT_LE(retried->report.quality.inverted, uniform->report.quality.inverted) << notes.back();
 }
 
+TEST(SurfaceToHex, AMeshNotOptimisedIsNotRetriedForItsInvertedHexes) {
+    // Placed but not optimised, a mesh is tangled by design: no second run for that.
+    const TriangleSurface surface = surface_of(slanted_plate());
+    SurfaceToHexOptions options;
+    options.size = 0.1;
+    options.threads = 1;
+    options.optimize = false;
+    auto placed = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(placed)) << placed.error().message;
+    ASSERT_GT(placed->report.quality.inverted, 0u) << "the case needs a placement with hexes inverted";
+    EXPECT_EQ(placed->report.refined_cells, 0u);
+    for (const std::string& n : placed->report.notes) EXPECT_EQ(n.find("hexes inverted:"), std::string::npos) << n;
+}
+
 TEST(SurfaceToHex, TheRefinedRetrySharesTheOptimisersTimeLimit) {
     const TriangleSurface surface = surface_of(ball_with_a_spike());
     SurfaceToHexOptions options;
