@@ -207,8 +207,8 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--retry-missed", options->retry_missed,
-                        "On a uniform grid: when it misses parts of the surface by more than this many cells (as --refine-missed) or "
-                        "leaves hexes inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
+                        "On a uniform grid: when its solid (repaired, its islands dropped) misses parts of the surface by more than this "
+                        "many cells or its mesh keeps hexes inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
                         "inverted, or as many and is closer to the surface without its minimum scaled Jacobian falling below both the "
                         "first's and 0.3 (0: never)")
         ->check(CLI::NonNegativeNumber)
