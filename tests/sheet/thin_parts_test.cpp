@@ -288,6 +288,38 @@ TriangleArrays disc_over_a_gap() {
     return t;
 }
 
+TEST(ThinParts, WhatTheSolidMissesCountsTheCellsItDropped) {
+    // A ball the grid holds: its solid, as the winding number gives it, misses nothing; the same
+    // solid without its cells beyond x = 0.5 (as if an island there had been dropped) misses the
+    // ball's cap beyond about 0.75, and the cells to refine around reach back into the solid.
+    const TriangleArrays model = cases::icosphere(3, 1.0);
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    const BackgroundGrid g = grid_around(model, 0.2);
+    std::vector<std::uint8_t> held(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(g.nz), 0);
+    std::vector<std::uint8_t> cut = held;
+    for (int k = 0; k < g.nz; ++k)
+        for (int j = 0; j < g.ny; ++j)
+            for (int i = 0; i < g.nx; ++i) {
+                const Vec3 centre = g.lo + Vec3{i + 0.5, j + 0.5, k + 0.5} * g.size;
+                const std::size_t cell = static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(k));
+                held[cell] = winding.at(centre) > 0.5;
+                cut[cell] = held[cell] && centre.x < 0.5;
+            }
+    const MissedParts whole = missed_parts_of_solid(g, surface, held, 1.25 * g.size, 1);
+    EXPECT_EQ(whole.triangles, 0u);
+    EXPECT_TRUE(whole.points.empty());
+    const MissedParts part = missed_parts_of_solid(g, surface, cut, 1.25 * g.size, 1);
+    ASSERT_GT(part.triangles, 0u);
+    EXPECT_LT(part.triangles, model.triangles.size() / 4);
+    double lowest = 1e9;
+    for (const Vec3& p : part.points) {
+        EXPECT_GT(p.x, 0.2) << "a cell to refine far from the part cut away";
+        lowest = std::min(lowest, p.x);
+    }
+    EXPECT_LT(lowest, 0.5) << "the cells to refine do not reach back into the solid";
+}
+
 TEST(ThinParts, GivenPointsAreRefinedAroundInABoxOfTheirOwn) {
     // A ball the grid holds well: nothing thin, nothing missed; a point given inside it gets the
     // cells around its own cell refined, and only those.
