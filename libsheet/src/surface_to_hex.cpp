@@ -572,16 +572,10 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     if (seek_missed) {
         // What the solid misses, as it stands after the repair and the islands' removal: a part
         // held only by an island that was dropped (dino's claws at 120k) counts.
-        const BackgroundGrid& g = *seek_missed;
-        std::vector<std::uint8_t> held(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(g.nz), 0);
-        for (Cell c : mesh.cells()) {
-            if (!inside[static_cast<std::size_t>(c.idx())]) continue;
-            const Vec3 x = (mesh.cell_centre(c) - g.lo) / g.size;
-            const int i = static_cast<int>(std::floor(x.x)), j = static_cast<int>(std::floor(x.y)), k = static_cast<int>(std::floor(x.z));
-            if (i < 0 || j < 0 || k < 0 || i >= g.nx || j >= g.ny || k >= g.nz) continue;
-            held[static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(k))] = 1;
-        }
-        MissedParts missed = missed_parts_of_solid(g, *surface, held, options.retry_missed * g.size, options.threads);
+        std::vector<Vec3> held;
+        for (Cell c : mesh.cells())
+            if (inside[static_cast<std::size_t>(c.idx())]) held.push_back(mesh.cell_centre(c));
+        MissedParts missed = missed_parts_of_solid(*seek_missed, *surface, held, options.retry_missed * seek_missed->size, options.threads);
         report.missed_triangles = missed.triangles;
         if (missed_points) *missed_points = std::move(missed.points);
     }

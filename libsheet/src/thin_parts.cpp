@@ -307,8 +307,11 @@ ThinPartMarks mark_missed_parts(const BackgroundGrid& grid, const TriangleSurfac
     return boxes_around(grid, surface, missed_sample_cells(grid, surface, &winding, reach, threads), missed_margin);
 }
 
-MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::uint8_t>& held, double reach,
+MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, std::span<const Vec3> held_centres, double reach,
                                   int threads) {
+    std::vector<std::uint8_t> held(static_cast<std::size_t>(grid.nx) * static_cast<std::size_t>(grid.ny) * static_cast<std::size_t>(grid.nz), 0);
+    for (const Vec3& p : held_centres)
+        if (const std::int64_t cell = cell_holding(grid, p); cell >= 0) held[static_cast<std::size_t>(cell)] = 1;
     const FlaggedCells flagged = missed_sample_cells(grid, surface, nullptr, reach, threads, &held);
     MissedParts out;
     for (std::uint8_t f : flagged.triangles) out.triangles += f;

@@ -296,15 +296,14 @@ TEST(ThinParts, WhatTheSolidMissesCountsTheCellsItDropped) {
     const TriangleSurface surface = surface_of(model);
     const WindingNumber winding(surface.points(), surface.triangles());
     const BackgroundGrid g = grid_around(model, 0.2);
-    std::vector<std::uint8_t> held(static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(g.nz), 0);
-    std::vector<std::uint8_t> cut = held;
+    std::vector<Vec3> held, cut;
     for (int k = 0; k < g.nz; ++k)
         for (int j = 0; j < g.ny; ++j)
             for (int i = 0; i < g.nx; ++i) {
                 const Vec3 centre = g.lo + Vec3{i + 0.5, j + 0.5, k + 0.5} * g.size;
-                const std::size_t cell = static_cast<std::size_t>(i) + static_cast<std::size_t>(g.nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(g.ny) * static_cast<std::size_t>(k));
-                held[cell] = winding.at(centre) > 0.5;
-                cut[cell] = held[cell] && centre.x < 0.5;
+                if (winding.at(centre) <= 0.5) continue;
+                held.push_back(centre);
+                if (centre.x < 0.5) cut.push_back(centre);
             }
     const MissedParts whole = missed_parts_of_solid(g, surface, held, 1.25 * g.size, 1);
     EXPECT_EQ(whole.triangles, 0u);
@@ -426,7 +425,7 @@ TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
     Vec3 lo{-1, -1, -0.06}, hi{1, 1, 0.06};
     double volume = 0;
     for (const auto& t : thin.triangles) volume += triple_product(thin.points[t[0]], thin.points[t[1]], thin.points[t[2]]) / 6.0;
-    auto a = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{1.0, 0.0}, 1, [](const std::string&) {});
+    auto a = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{}, 1, [](const std::string&) {});
     ASSERT_TRUE(static_cast<bool>(a)) << a.error().message;
     ASSERT_TRUE(a->refined.has_value());
     EXPECT_GT(a->refined->refined_cells, 0u);
@@ -435,7 +434,7 @@ TEST(AdaptiveGrid, TheRefinedGridIsSizedToTheTargetCount) {
     EXPECT_GT(a->grid.size, size_for_target_hexes(volume, surface.area(), 4000));
     // A given size is kept.
     options.size = 0.1;
-    auto fixed = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{1.0, 0.0}, 1, [](const std::string&) {});
+    auto fixed = make_adaptive_grid(lo, hi, volume, surface.area(), surface, winding, options, ThinRefinement{}, 1, [](const std::string&) {});
     ASSERT_TRUE(static_cast<bool>(fixed));
     EXPECT_EQ(fixed->grid.size, 0.1);
     EXPECT_EQ(fixed->rounds, 1);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -85,12 +86,12 @@ struct MissedParts {
     std::vector<Vec3> points;   ///< centres of the cells to refine around: the missed samples' and the nearest held cell's of each
 };
 
-/// As mark_missed_parts, but with the cells the solid holds given (`held`, per grid cell
-/// i + nx (j + ny k), nonzero: in the solid, after its repair and the removal of its islands)
-/// instead of judged by the winding number at their centres: a part held only by an island that
-/// was dropped, or by cells moved out, counts as missed. Returns the cells' centres, for
-/// ThinRefinement::points on another grid. Cost: no winding number.
-MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, const std::vector<std::uint8_t>& held, double reach,
+/// As mark_missed_parts, but judged on a solid given by the centres of its hexes (`held_centres`,
+/// after its repair and the removal of its islands; a centre outside the grid is ignored): the grid
+/// cells holding a centre are held, instead of those the winding number puts inside. A part held
+/// only by an island that was dropped, or by cells moved out, counts as missed. Returns the cells'
+/// centres, for ThinRefinement::points on another grid. Cost: no winding number.
+MissedParts missed_parts_of_solid(const BackgroundGrid& grid, const TriangleSurface& surface, std::span<const Vec3> held_centres, double reach,
                                   int threads);
 
 /// The cells of mark_thin_parts (at refinement.thin_cells cells, if above 0), of
