@@ -126,8 +126,10 @@ void add_solver_options(CLI::App& command, SolverOptions& o) {
     command.add_option("--linear-solver", o.linear_solver, "Linear solver of the trust region: cholesky (sparse, SuiteSparse) or cg (CGNR)")
         ->check(CLI::IsMember({"cholesky", "cg"}))
         ->capture_default_str();
-    command.add_option("--untangler", o.untangler, "Untangling objective: regularized (shrinking eps) or knupp (Knupp's untangle metric)")
-        ->check(CLI::IsMember({"regularized", "knupp"}))
+    command.add_option("--untangler", o.untangler,
+                       "Untangling objective: regularized (shrinking eps, in the mesh's length scale), own-size (the same with each corner's "
+                       "eps in its own size: crushed inverted hexes are pushed apart, not left collapsed) or knupp (Knupp's untangle metric)")
+        ->check(CLI::IsMember({"regularized", "own-size", "knupp"}))
         ->capture_default_str();
     command.add_option("--time-limit", o.time_limit, "Stop after this many seconds (0: no limit)")->check(CLI::NonNegativeNumber)->capture_default_str();
     command.add_option("--threads", o.threads, "Threads (0: all)")->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -152,7 +154,9 @@ void run_optimizer(const std::string& operation, const std::string& doing, const
 void apply_solver_options(const SolverOptions& in, OptimizeOptions& out) {
     out.solver = in.solver == "trust-region" ? SolverKind::trust_region : SolverKind::lbfgs;
     out.linear_solver = in.linear_solver == "cg" ? TrustRegionLinearSolver::conjugate_gradients : TrustRegionLinearSolver::sparse_cholesky;
-    out.untangle_objective = in.untangler == "knupp" ? UntangleObjective::knupp : UntangleObjective::regularized;
+    out.untangle_objective = in.untangler == "knupp"      ? UntangleObjective::knupp
+                             : in.untangler == "own-size" ? UntangleObjective::own_size
+                                                          : UntangleObjective::regularized;
     out.time_limit_seconds = in.time_limit;
     out.threads = in.threads;
     out.own_size = in.own_size;

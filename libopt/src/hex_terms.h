@@ -19,6 +19,12 @@ enum class TermKind : std::uint8_t {
     condition,   ///< |B| |adj B| / (3 chi)
     knupp,       ///< (|d - beta| - (d - beta))^3, zero once d >= beta
     inverse_scaled_jacobian,  ///< |b0| |b1| |b2| / chi: 1 / (the corner's scaled Jacobian)
+    /// chi(d / s^3, eps)^(-2/3) with s^2 = |B|^2 / 3: the mean-ratio term with the determinant
+    /// regularised in the term's own size, not the length scale's. It is the same for B and any
+    /// multiple of it, so a corner crushed to a point costs what it costs at full size and its
+    /// gradient grows as it shrinks; with the length scale's eps, |B|^2 / chi^(2/3) falls to 0
+    /// with |B| and a crushed inverted corner is a minimum. Its det is d / s^3, in [-1, 1].
+    own_size_mean_ratio,
 };
 
 /// Centre term: the principal axes X_j = sum_v centre_coefficients[j][v] p_v / 4 (Verdict's).
@@ -98,6 +104,13 @@ inline T term_value(TermKind kind, const T (&b)[3][3], double eps, double beta) 
     T norm2 = T(0.0);
     for (int j = 0; j < 3; ++j)
         for (int r = 0; r < 3; ++r) norm2 += b[j][r] * b[j][r];
+    if (kind == TermKind::own_size_mean_ratio) {
+        const T q = norm2 / T(3.0);
+        const T s3 = q * sqrt(q);
+        const T chi = regularized_det(s3 > T(0.0) ? d / s3 : T(0.0), eps);
+        const T chi13 = cbrt(chi);
+        return T(1.0) / (chi13 * chi13);
+    }
     const T chi = regularized_det(d, eps);
     if (kind == TermKind::mean_ratio) {
         const T chi13 = cbrt(chi);
@@ -145,6 +158,22 @@ inline TermGradient term_gradient(TermKind kind, const double (&b)[3][3], double
     double norm2 = 0.0;
     for (int j = 0; j < 3; ++j)
         for (int r = 0; r < 3; ++r) norm2 += b[j][r] * b[j][r];
+    if (kind == TermKind::own_size_mean_ratio) {
+        // f = chi(h)^(-2/3), h = d / s3, s3 = q^(3/2), q = |B|^2 / 3; dh/db = c / s3 - h b / q.
+        const double q = norm2 / 3.0;
+        const double s3 = q * std::sqrt(q);
+        const double h = s3 > 0.0 ? d / s3 : 0.0;
+        const double root = std::sqrt(h * h + eps * eps);
+        const double chi = h >= 0.0 ? (h + root) * 0.5 : eps * eps / (2.0 * (root - h));
+        const double chi13 = std::cbrt(chi);
+        out.value = 1.0 / (chi13 * chi13);
+        out.det = h;
+        if (!(s3 > 0.0)) return out;
+        const double df_dh = -(2.0 / 3.0) * out.value / chi * (root > 0.0 ? chi / root : 0.5);
+        for (int j = 0; j < 3; ++j)
+            for (int r = 0; r < 3; ++r) out.grad[j][r] = df_dh * (c[j][r] / s3 - h * b[j][r] / q);
+        return out;
+    }
     const double root = std::sqrt(d * d + eps * eps);
     const double chi = d >= 0.0 ? (d + root) * 0.5 : eps * eps / (2.0 * (root - d));
     const double dchi_dd = root > 0.0 ? chi / root : 0.5;

@@ -453,7 +453,9 @@ private:
         if (shape_kind == TermKind::inverse_scaled_jacobian) shape_kind = TermKind::mean_ratio;
         opt_detail::EvaluationStats stats;
         const bool knupp = options_.untangle_objective == UntangleObjective::knupp;
-        const TermKind kind = knupp ? TermKind::knupp : shape_kind;
+        const TermKind kind = knupp                                                                  ? TermKind::knupp
+                              : options_.untangle_objective == UntangleObjective::own_size ? TermKind::own_size_mean_ratio
+                                                                                           : shape_kind;
         const double beta = 0.05;  // a twentieth of a cube corner's determinant at the mean edge length
         objective.evaluate(x.data(), nullptr, {kind, 0.0, beta}, &stats);
         eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(stats.min_det, 0.0), 2));

@@ -21,7 +21,8 @@ using opt_detail::TermKind;
 using Jet = ceres::Jet<double, 9>;
 using Matrix = std::array<std::array<double, 3>, 3>;  // [column][row], as the terms take it
 
-constexpr std::array<TermKind, 4> all_kinds{TermKind::mean_ratio, TermKind::condition, TermKind::inverse_scaled_jacobian, TermKind::knupp};
+constexpr std::array<TermKind, 5> all_kinds{TermKind::mean_ratio, TermKind::condition, TermKind::inverse_scaled_jacobian, TermKind::knupp,
+                                            TermKind::own_size_mean_ratio};
 
 std::string kind_name(TermKind kind) {
     switch (kind) {
@@ -33,6 +34,8 @@ std::string kind_name(TermKind kind) {
             return "inverse_scaled_jacobian";
         case TermKind::knupp:
             return "knupp";
+        case TermKind::own_size_mean_ratio:
+            return "own_size_mean_ratio";
     }
     return "?";
 }
@@ -99,7 +102,15 @@ void expect_gradient_matches_autodiff(TermKind kind, const double (&b)[3][3], do
     ASSERT_TRUE(std::isfinite(hand.value));
     EXPECT_NEAR(hand.value, value, 1e-12 * std::max(1.0, std::fabs(value)));
     EXPECT_NEAR(hand.value, automatic.value, 1e-12 * std::max(1.0, std::fabs(value)));
-    EXPECT_NEAR(hand.det, det3(b), 1e-12 * std::max(1.0, std::fabs(det3(b))));
+    double det = det3(b);
+    if (kind == TermKind::own_size_mean_ratio) {
+        // Relative to the cube of the columns' root-mean-square length.
+        double norm2 = 0.0;
+        for (const auto& col : b)
+            for (double v : col) norm2 += v * v;
+        det /= std::pow(norm2 / 3.0, 1.5);
+    }
+    EXPECT_NEAR(hand.det, det, 1e-12 * std::max(1.0, std::fabs(det)));
     double largest = 1.0;
     for (const auto& col : automatic.grad)
         for (double g : col) largest = std::max(largest, std::fabs(g));
@@ -153,12 +164,15 @@ TEST(HexTermsValue, IdentityIsOneForEveryShapeTerm) {
     EXPECT_NEAR(both_values(TermKind::mean_ratio, identity, 1e-12), 1.0, 1e-12);
     EXPECT_NEAR(both_values(TermKind::condition, identity, 1e-12), 1.0, 1e-12);
     EXPECT_NEAR(both_values(TermKind::inverse_scaled_jacobian, identity, 1e-12), 1.0, 1e-12);
+    EXPECT_NEAR(both_values(TermKind::own_size_mean_ratio, identity, 1e-12), 1.0, 1e-12);
 }
 
 TEST(HexTermsValue, DiagonalTwoOneOne) {
     const double b[3][3] = {{2, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     // |A|_F^2 = 6, det = 2: 6 / (3 * 2^(2/3)).
     EXPECT_NEAR(both_values(TermKind::mean_ratio, b, 1e-12), 6.0 / (3.0 * std::pow(2.0, 2.0 / 3.0)), 1e-12);
+    // Its determinant relative to (6 / 3)^(3/2), to the power -2/3: the same value.
+    EXPECT_NEAR(both_values(TermKind::own_size_mean_ratio, b, 1e-12), 6.0 / (3.0 * std::pow(2.0, 2.0 / 3.0)), 1e-12);
     // |A|_F |A^-1|_F / 3, A^-1 = diag(1/2, 1, 1): sqrt(6) sqrt(2.25) / 3.
     EXPECT_NEAR(both_values(TermKind::condition, b, 1e-12), std::sqrt(6.0) * std::sqrt(2.25) / 3.0, 1e-12);
     // Orthogonal columns: the scaled Jacobian is 1 whatever the lengths.
@@ -182,11 +196,37 @@ TEST(HexTermsValue, ScalingTheMatrixChangesNoShapeTerm) {
         to_array(random_matrix(rng, false), b);
         for (int j = 0; j < 3; ++j)
             for (int r = 0; r < 3; ++r) scaled[j][r] = 7.0 * b[j][r];
-        for (TermKind kind : {TermKind::mean_ratio, TermKind::condition, TermKind::inverse_scaled_jacobian}) {
+        for (TermKind kind : {TermKind::mean_ratio, TermKind::condition, TermKind::inverse_scaled_jacobian, TermKind::own_size_mean_ratio}) {
             const double v = both_values(kind, b, 1e-12);
             EXPECT_NEAR(both_values(kind, scaled, 1e-12), v, 1e-12 * v) << kind_name(kind) << " #" << i;
             EXPECT_GE(v, 1.0 - 1e-12) << kind_name(kind) << ": every shape term is at least its ideal value 1";
         }
+    }
+}
+
+TEST(HexTermsValue, OnlyTheOwnSizeMeanRatioKeepsAnInvertedCornerFromCollapsing) {
+    // Regularised in the length scale's eps, the mean-ratio term of an inverted corner falls as
+    // the corner shrinks (|B|^2 / chi^(2/3), chi held up by eps): collapsing is downhill. In its
+    // own size it costs the same at any scale, and its gradient grows as the corner shrinks.
+    std::mt19937 rng(5);
+    for (int i = 0; i < 20; ++i) {
+        double b[3][3], small[3][3];
+        to_array(random_matrix(rng, true), b);
+        for (int j = 0; j < 3; ++j)
+            for (int r = 0; r < 3; ++r) small[j][r] = 1e-3 * b[j][r];
+        const double eps = 0.3;
+        EXPECT_LT(both_values(TermKind::mean_ratio, small, eps), 1e-3 * both_values(TermKind::mean_ratio, b, eps)) << "#" << i;
+        const double own = both_values(TermKind::own_size_mean_ratio, b, eps);
+        EXPECT_NEAR(both_values(TermKind::own_size_mean_ratio, small, eps), own, 1e-9 * own) << "#" << i;
+        double g = 0.0, g_small = 0.0;
+        const auto full = opt_detail::term_gradient(TermKind::own_size_mean_ratio, b, eps, 0.0);
+        const auto shrunk = opt_detail::term_gradient(TermKind::own_size_mean_ratio, small, eps, 0.0);
+        for (int j = 0; j < 3; ++j)
+            for (int r = 0; r < 3; ++r) {
+                g += full.grad[j][r] * full.grad[j][r];
+                g_small += shrunk.grad[j][r] * shrunk.grad[j][r];
+            }
+        EXPECT_NEAR(std::sqrt(g_small), 1e3 * std::sqrt(g), 1e-6 * std::sqrt(g_small)) << "#" << i;
     }
 }
 

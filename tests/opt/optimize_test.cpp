@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "hexsheet/hex/grid.h"
+#include "hexsheet/hex/io/formats.h"
+#include "hexsheet/hex/io/mesh_conversion.h"
 #include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/opt/smooth.h"
 #include "hexsheet/opt/triangle_surface.h"
@@ -296,6 +298,56 @@ TEST(OptimizeObjectives, KnuppUntangles) {
     EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
     EXPECT_TRUE(r->still_inverted.empty());
     EXPECT_TRUE(all_finite(mesh));
+}
+
+TEST(OptimizeObjectives, OwnSizeUntangles) {
+    HexMesh mesh = cases::perturbed_grid(6, 0.45);
+    ASSERT_GT(cases::inverted_hex_count(mesh), 0u);
+    OptimizeOptions options;
+    options.untangle_objective = UntangleObjective::own_size;
+    options.smoothing_start = false;
+    auto r = untangle(mesh, fixed_boundary(mesh), options);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
+    EXPECT_TRUE(all_finite(mesh));
+}
+
+TEST(OptimizeObjectives, OwnSizeUntanglerPushesACrushedHexApart) {
+    // 145 hexes of 3torus.off meshed at 120k (cells of 0.0275) around one left inverted with
+    // edges of 0.0017 to 0.02 by the surface pipeline. With the determinants regularised in the
+    // mesh's length scale the untangler keeps its input here, even with every node free (that
+    // collapsing is downhill for an inverted corner is hex_terms_test's); with each corner's
+    // regularised in its own size, the hex's nodes and one ring around them are enough.
+    auto data = read_volume(std::string(HEXSHEET_TEST_DATA_DIR) + "/crushed_hex.vtk");
+    ASSERT_TRUE(data) << data.error().message;
+    auto imported = to_mesh(*data);
+    ASSERT_TRUE(imported) << imported.error().message;
+    HexMesh& mesh = imported->mesh;
+    const std::vector<Cell> inverted = inverted_cells(mesh);
+    ASSERT_EQ(inverted.size(), 1u);
+    std::set<std::int32_t> region;
+    for (Vertex v : mesh.cell_vertices(inverted[0]))
+        for (Cell c : mesh.vertex_cells(v)) region.insert(c.idx());
+    ConstraintOptions hold;
+    hold.boundary = BoundaryMode::free;
+    hold.fixed_property.clear();
+    std::set<std::int32_t> held;
+    for (Cell c : mesh.cells())
+        if (!region.count(c.idx()))
+            for (Vertex v : mesh.cell_vertices(c)) held.insert(v.idx());
+    for (std::int32_t v : held) hold.fixed.push_back(Vertex(v));
+    auto constraints = make_constraints(mesh, hold);
+    ASSERT_TRUE(constraints) << constraints.error().message;
+    ASSERT_LT(held.size(), mesh.vertex_count());
+    OptimizeOptions options;
+    options.untangle_objective = UntangleObjective::own_size;
+    options.smoothing_start = false;
+    options.threads = 1;
+    const std::vector<Vec3> before = positions(mesh);
+    auto r = untangle(mesh, *constraints, options);
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
+    for (std::int32_t v : held) EXPECT_EQ(mesh.position(Vertex(v)), before[static_cast<std::size_t>(v)]);
 }
 
 // ---- constraints ----

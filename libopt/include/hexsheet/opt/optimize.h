@@ -39,7 +39,11 @@ enum class ShapeObjective {
     mean_ratio,       ///< 1 / (3 det(A)^(2/3) / |A|_F^2) per term
     scaled_jacobian,  ///< |a0| |a1| |a2| / det A per term (the inverse of Verdict's corner scaled Jacobian) plus 0.1 x the mean-ratio term, which stops edges shrinking to nothing (the scaled Jacobian ignores lengths)
 };
-enum class UntangleObjective { regularized, knupp };
+/// regularized: the shape objective with its determinants regularised by an eps that shrinks,
+/// in units of the mesh's length scale; own_size: the same with each term's determinant
+/// regularised in the term's own size (a crushed inverted hex is then pushed as hard as a large
+/// one, where with the length scale's eps collapsing is downhill); knupp: Knupp's untangle metric.
+enum class UntangleObjective { regularized, own_size, knupp };
 enum class SolverKind { lbfgs, trust_region };
 /// The linear solver inside the trust-region steps.
 enum class TrustRegionLinearSolver { sparse_cholesky, conjugate_gradients };
