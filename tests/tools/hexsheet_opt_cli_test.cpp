@@ -514,13 +514,36 @@ TEST(HexsheetOptCli, OwnSizeIsPassedToTheOptimiser) {
             ASSERT_EQ(output.points.size(), input.points.size()) << command << flag;
             EXPECT_EQ(quality(output).inverted, 0) << command << flag;
             for (std::size_t v = 0; v < input.points.size(); ++v)
-                if (is_boundary_vertex(grid_n, static_cast<int>(v % static_cast<std::size_t>(offset))))
+                if (is_boundary_vertex(grid_n, static_cast<int>(v % static_cast<std::size_t>(offset)))) {
                     EXPECT_EQ(output.points[v], input.points[v]) << command << flag << ": boundary vertex " << v << " moved";
+                }
         }
         std::size_t differ = 0;
         for (std::size_t v = 0; v < input.points.size(); ++v) differ += outputs[0].points[v] != outputs[1].points[v];
-        if (command == std::string("optimize")) EXPECT_GT(differ, 0u) << command << ": --own-size changed nothing";
+        if (command == std::string("optimize")) {
+            EXPECT_GT(differ, 0u) << command << ": --own-size changed nothing";
+        }
     }
+}
+
+TEST(HexsheetOptCli, EachUntanglerIsPassedToTheOptimiser) {
+    auto dir = temp_dir();
+    const VtkMesh input = tangled_grid();
+    ASSERT_GT(quality(input).inverted, 0);
+    const std::string in = (dir / "tangled.vtk").string();
+    write_ascii_vtk(in, input);
+    std::vector<VtkMesh> outputs;
+    for (const std::string untangler : {"regularized", "own-size", "knupp"}) {
+        const std::string out = (dir / (untangler + ".vtk")).string();
+        // optimize, not untangle: untangle starts from Laplacian smoothing, which untangles this grid alone.
+        auto j = run_json("optimize " + in + " -o " + out + " --untangler " + untangler);
+        EXPECT_EQ(j["after"]["inverted"].get<int>(), 0) << untangler;
+        outputs.push_back(read_ascii_vtk(out));
+        EXPECT_EQ(quality(outputs.back()).inverted, 0) << untangler;
+    }
+    for (std::size_t a = 0; a < outputs.size(); ++a)
+        for (std::size_t b = a + 1; b < outputs.size(); ++b) EXPECT_NE(outputs[a].points, outputs[b].points) << a << " and " << b << " gave the same mesh";
+    EXPECT_EQ(run("untangle " + in + " -o " + (dir / "x.vtk").string() + " --untangler own_size").status, 2) << "a misspelt untangler is accepted";
 }
 
 TEST(HexsheetOptCli, SmoothMethods) {
