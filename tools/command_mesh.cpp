@@ -132,7 +132,7 @@ void register_mesh(CLI::App& app) {
                refine_budget = defaults.refine_budget,
                staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size,
-             no_own_size_retry = !defaults.retry_in_own_size;
+             no_own_size_retry = !defaults.retry_in_own_size, no_own_size_untangle = !defaults.untangle_in_own_size;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
             polish = defaults.optimizer.polish_iterations;
@@ -249,6 +249,10 @@ void register_mesh(CLI::App& app) {
     command->add_flag("--no-own-size-retry", options->no_own_size_retry,
                       "When the optimisation leaves hexes inverted, do not optimise again from the placed nodes with each hex judged "
                       "in its own size (by default that second run is made, and kept if it leaves fewer inverted)");
+    command->add_flag("--no-own-size-untangle", options->no_own_size_untangle,
+                      "Leave the hexes still inverted after the surface nodes around them are released as they are (by default they "
+                      "are untangled once more with each corner's determinant regularised in its own size, as untangle --untangler "
+                      "own-size does)");
     command->add_flag("--pin-uncovered", options->pin,
                       "Before optimising, pin a node onto every part of the surface farther than half a cell from the mesh (experimental)");
     command->add_flag("--hold-surface-nodes", options->hold_surface,
@@ -284,6 +288,7 @@ void register_mesh(CLI::App& app) {
         so.optimizer.progress = !global_options().quiet;
         so.optimizer.own_size = options->own_size;
         so.retry_in_own_size = !options->no_own_size_retry;
+        so.untangle_in_own_size = !options->no_own_size_untangle;
         so.check_self_intersections = !options->no_self_intersection;
         so.correct_volume = !options->no_volume_correction;
         so.tether = options->tether;

@@ -767,6 +767,24 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                     if (!summary) return summary.error();
                     add(*summary);
                 }
+                if (options.untangle_in_own_size && !summary->still_inverted.empty()) {
+                    // What stays inverted is mostly crushed: hexes a hundredth of a cell across where
+                    // a wall or a wedge is thinner than the sheets (3torus at 120k). With the
+                    // determinants regularised in the length scale, collapsing is downhill for an
+                    // inverted corner and those stay; regularised in each corner's own size, they are
+                    // pushed apart (UntangleObjective::own_size).
+                    OptimizeOptions local = optimizer;
+                    local.untangle_objective = UntangleObjective::own_size;
+                    local.local_cells = summary->still_inverted;
+                    local.rings = 2;
+                    local.time_limit_seconds = remaining();
+                    const std::size_t before = summary->still_inverted.size();
+                    summary = optimize(mesh, *constraints, local);
+                    if (!summary) return summary.error();
+                    add(*summary);
+                    say("optimize: " + count_text(before) + " hexes still inverted, untangled in their own size: " +
+                        count_text(summary->still_inverted.size()) + " left");
+                }
                 return Ok{};
             };
             if (Status s = release(); !s) return s.error();

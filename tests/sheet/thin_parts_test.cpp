@@ -214,12 +214,33 @@ TriangleArrays slanted_plate() {
     return t;
 }
 
-TEST(SurfaceToHex, TheRefinedRetryRunsWhereTheUniformGridLeftHexesInverted) {
+TEST(SurfaceToHex, HexsLeftInvertedAreUntangledInTheirOwnSize) {
+    // A plate 1.3 cells thick, slanted to the grid: after the release some hexes of its sheets
+    // stay inverted; untangled once more in their own size, none does.
     const TriangleSurface surface = surface_of(slanted_plate());
     SurfaceToHexOptions options;
     options.size = 0.1;
     options.threads = 1;
     options.retry_missed = 0.0;
+    options.untangle_in_own_size = false;
+    auto left = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(left)) << left.error().message;
+    ASSERT_GT(left->report.quality.inverted, 0u) << "the case needs hexes left inverted after the release";
+    options.untangle_in_own_size = true;
+    auto untangled = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(untangled)) << untangled.error().message;
+    EXPECT_EQ(untangled->report.quality.inverted, 0u);
+    EXPECT_EQ(untangled->report.hexes, left->report.hexes);
+}
+
+TEST(SurfaceToHex, TheRefinedRetryRunsWhereTheUniformGridLeftHexesInverted) {
+    // The plate above, its hexes left inverted by the release alone.
+    const TriangleSurface surface = surface_of(slanted_plate());
+    SurfaceToHexOptions options;
+    options.size = 0.1;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    options.untangle_in_own_size = false;
     auto uniform = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     ASSERT_GT(uniform->report.quality.inverted, 0u) << "the case needs a mesh left inverted";

@@ -284,15 +284,15 @@ TEST(HexsheetMeshCli, ABowlIsMeshedAcrossItsOpening) {
 
 TEST(HexsheetMeshCli, AMeshLeftInvertedNamesWhatIsWrongWithTheSurface) {
     // libcgal-demo's negative.off: six triangles of an open fan. Its winding number makes a thin
-    // lens the hexes cannot fill; the error says the surface is open. (The refined retry is off:
-    // refined around the fan's far triangles, the grid gives a valid mesh of a sliver of the lens.)
+    // lens; placed and not optimised, its hexes are left inverted, and the error says the surface
+    // is open. (Optimised, they are untangled: a valid mesh of a sliver of the lens.)
     const char* dir = std::getenv("HEXSHEET_DATA_DIR");
     const char* home = std::getenv("HOME");
     const std::filesystem::path base = dir ? dir : (home ? std::filesystem::path(home) / ".cache/hexsheet/data" : std::filesystem::path());
     const auto path = base / "data" / "meshes" / "negative.off";
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
     const auto out = temp_dir() / "negative.vtu";
-    CommandResult r = run_stderr("mesh " + path.string() + " -o " + out.string() + " --cells 3000 --retry-missed 0");
+    CommandResult r = run_stderr("mesh " + path.string() + " -o " + out.string() + " --cells 3000 --no-optimize");
     ASSERT_EQ(r.status, 1) << r.out;
     EXPECT_NE(r.out.find("are inverted"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("is not ready to mesh (open)"), std::string::npos) << r.out;

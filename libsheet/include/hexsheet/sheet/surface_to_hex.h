@@ -144,6 +144,11 @@ struct SurfaceToHexOptions {
     /// free while untangling, tied to the surface in the shape phase (keep_covering).
     /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
+    /// Hexes still inverted after the release are untangled once more, with the nodes of two rings
+    /// around them, by UntangleObjective::own_size (each corner's determinant regularised in its
+    /// own size: a hex crushed where a wall or wedge is thinner than the sheets is pushed apart
+    /// instead of left collapsed).
+    bool untangle_in_own_size = true;
     /// After optimising, hexes whose scaled Jacobian is still below this floor have their surface
     /// nodes let off the surface, still tied to it (to the samples their faces cover, and each to
     /// its closest surface point), and are optimised locally again; up to three rounds, one more
