@@ -124,7 +124,7 @@ void register_mesh(CLI::App& app) {
     // The numeric defaults are the library's own (SurfaceToHexOptions), written once.
     static const SurfaceToHexOptions defaults;
     struct Options {
-        std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio";
+        std::string input, output, background, histogram, group = "winding", keep = "inside", objective = "mean-ratio", untangler = "regularized";
         double size = defaults.size, feature_angle = defaults.feature_angle_degrees, time_limit = defaults.optimizer.time_limit_seconds,
                tether = defaults.tether, tether_radius = defaults.tether_free_radius, cover = defaults.cover,
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin, refine_missed = defaults.refine_missed,
@@ -165,6 +165,12 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--objective", options->objective, "Shape objective: mean-ratio, condition or scaled-jacobian")
         ->check(CLI::IsMember({"mean-ratio", "condition", "scaled-jacobian"}))
+        ->capture_default_str();
+    command->add_option("--untangler", options->untangler,
+                        "Untangling objective of every optimisation run: regularized (eps in the mesh's length scale) or own-size "
+                        "(each corner's eps in its own size; the hexes the release leaves inverted get it anyway, see "
+                        "--no-own-size-untangle)")
+        ->check(CLI::IsMember({"regularized", "own-size"}))
         ->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
     command->add_option("--polish", options->polish, "Iterations of the scaled-Jacobian polish (0: none)")
@@ -281,6 +287,7 @@ void register_mesh(CLI::App& app) {
         so.optimizer.objective = options->objective == "condition"         ? ShapeObjective::condition
                                  : options->objective == "scaled-jacobian" ? ShapeObjective::scaled_jacobian
                                                                            : ShapeObjective::mean_ratio;
+        so.optimizer.untangle_objective = options->untangler == "own-size" ? UntangleObjective::own_size : UntangleObjective::regularized;
         so.optimizer.max_iterations = options->iterations;
         so.max_untangle_rounds = options->untangle_rounds;
         so.optimizer.polish_iterations = options->polish;

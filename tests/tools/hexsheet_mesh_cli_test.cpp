@@ -251,6 +251,39 @@ TEST(HexsheetMeshCli, PrintsASummaryAndDrawsTheHistogram) {
     EXPECT_TRUE(std::filesystem::exists(dir / "s.vtk"));
 }
 
+TEST(HexsheetMeshCli, TheUntanglerIsPassedToTheOptimiser) {
+    // A plate 1.3 cells thick, slanted to the grid: placed, its sheets have inverted hexes; each
+    // untangler ends in a valid mesh of its own.
+    const auto dir = temp_dir();
+    {
+        std::ofstream off(dir / "plate.off");
+        off << "OFF\n8 12 0\n";
+        const double ca = std::cos(0.5), sa = std::sin(0.5), cb = std::cos(0.3), sb = std::sin(0.3);
+        for (double x : {-0.5, 0.5})
+            for (double y : {-0.5, 0.5})
+                for (double z : {-0.065, 0.065}) {
+                    const double y1 = y * ca - z * sa, z1 = y * sa + z * ca;
+                    off << x * cb + z1 * sb << " " << y1 << " " << -x * sb + z1 * cb << "\n";
+                }
+        // Corner 4x + 2y + z; each side as two triangles, outward.
+        for (const std::array<int, 4>& q : {std::array<int, 4>{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}})
+            off << "3 " << q[0] << " " << q[1] << " " << q[2] << "\n3 " << q[0] << " " << q[2] << " " << q[3] << "\n";
+    }
+    std::vector<std::string> meshes;
+    for (const std::string untangler : {"regularized", "own-size"}) {
+        const auto out = dir / (untangler + ".vtk");
+        CommandResult r = run("mesh " + (dir / "plate.off").string() + " -o " + out.string() + " --size 0.1 --threads 1 --json --untangler " + untangler);
+        ASSERT_EQ(r.status, 0) << untangler << ": " << r.out;
+        const auto j = nlohmann::json::parse(r.out);
+        EXPECT_GT(j["placed_inverted"].get<int>(), 0) << untangler;
+        EXPECT_EQ(j["inverted"].get<int>(), 0) << untangler;
+        std::ifstream file(out);
+        meshes.emplace_back((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    }
+    EXPECT_TRUE(meshes[0] != meshes[1]) << "--untangler changed nothing";
+    EXPECT_EQ(run("mesh " + (dir / "plate.off").string() + " -o " + (dir / "x.vtk").string() + " --untangler knupp").status, 2);
+}
+
 TEST(HexsheetMeshCli, FlipsAnInsideOutSurfaceWithANote) {
     const auto dir = temp_dir();
     write_sphere_off(dir / "inv.off", 1.0, true);
