@@ -40,10 +40,10 @@ enum class ShapeObjective {
     scaled_jacobian,  ///< |a0| |a1| |a2| / det A per term (the inverse of Verdict's corner scaled Jacobian) plus 0.1 x the mean-ratio term, which stops edges shrinking to nothing (the scaled Jacobian ignores lengths)
 };
 /// regularized: the shape objective with its determinants regularised by an eps that shrinks,
-/// in units of the mesh's length scale; own_size: the same with each term's determinant
-/// regularised in the term's own size (a crushed inverted hex is then pushed as hard as a large
-/// one, where with the length scale's eps collapsing is downhill); knupp: Knupp's untangle metric.
-enum class UntangleObjective { regularized, own_size, knupp };
+/// in units of the mesh's length scale; knupp: Knupp's untangle metric; own_size: the mean ratio
+/// with each term's determinant regularised in the term's own size (a crushed inverted hex is
+/// then pushed as hard as a large one, where with the length scale's eps collapsing is downhill).
+enum class UntangleObjective { regularized, knupp, own_size };
 enum class SolverKind { lbfgs, trust_region };
 /// The linear solver inside the trust-region steps.
 enum class TrustRegionLinearSolver { sparse_cholesky, conjugate_gradients };
