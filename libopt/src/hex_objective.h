@@ -22,7 +22,7 @@ namespace hexsheet::opt_detail {
 
 struct TermSettings {
     TermKind kind = TermKind::mean_ratio;
-    double eps = 1e-9;   ///< determinant regularisation, in units of length_scale^3
+    double eps = 1e-9;   ///< determinant regularisation, in units of length_scale^3 (own_size_mean_ratio: of the corner's own size cubed)
     double beta = 0.0;   ///< Knupp's threshold, in the same units
     double power = 1.0;  ///< each shape term is raised to this power (> 1 weighs bad corners more)
     /// With inverse_scaled_jacobian: plus this times the mean-ratio term. The scaled Jacobian

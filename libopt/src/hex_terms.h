@@ -21,9 +21,11 @@ enum class TermKind : std::uint8_t {
     inverse_scaled_jacobian,  ///< |b0| |b1| |b2| / chi: 1 / (the corner's scaled Jacobian)
     /// chi(d / s^3, eps)^(-2/3) with s^2 = |B|^2 / 3: the mean-ratio term with the determinant
     /// regularised in the term's own size, not the length scale's. It is the same for B and any
-    /// multiple of it, so a corner crushed to a point costs what it costs at full size and its
+    /// positive multiple of it, so a corner crushed to a point costs what it costs at full size and its
     /// gradient grows as it shrinks; with the length scale's eps, |B|^2 / chi^(2/3) falls to 0
-    /// with |B| and a crushed inverted corner is a minimum. Its det is d / s^3, in [-1, 1].
+    /// with |B| and a crushed inverted corner is a minimum. Its det is d / s^3, in [-1, 1]. No
+    /// floor on s: the gradient grows as 1 / |B| without bound (the surface pipeline uses it only
+    /// on the few hexes other runs leave inverted).
     own_size_mean_ratio,
 };
 

@@ -188,7 +188,12 @@ public:
             // A tangled result keeps the regularisation it reached; a valid one uses the barrier.
             objective.evaluate(x.data(), nullptr, shape_terms, &stats);
             TermSettings terms = shape_terms;
-            if (stats.nonpositive > 0) terms.eps = eps;
+            if (stats.nonpositive > 0) {
+                terms.eps = eps;
+                // The own-size schedule's eps is relative to each corner's size: so must the terms
+                // be that it regularises (in the length scale's units, collapsing is downhill again).
+                if (options_.untangle_objective == UntangleObjective::own_size) terms.kind = TermKind::own_size_mean_ratio;
+            }
             SolveOutcome o = solve_with_restarts(objective, x, "shape", terms, options_.max_iterations);
             consider(x);
             termination = o.termination;
@@ -477,7 +482,8 @@ private:
             const double after = objective.evaluate(x.data(), nullptr, terms, &stats);
             consider(x);
             if (options_.progress)
-                std::fprintf(stderr, "  untangle round %d: eps %.3g, min det %.3g, %zu terms not positive\n", round + 1, eps, stats.min_det, stats.nonpositive);
+                std::fprintf(stderr, "  untangle round %d: eps %.3g, min det %.3g%s, %zu terms not positive\n", round + 1, eps, stats.min_det,
+                             kind == TermKind::own_size_mean_ratio ? " (relative)" : "", stats.nonpositive);
             if (stats.nonpositive == 0 && stats.min_det > 0.0) return "converged";
             if (knupp) continue;
             const double sigma = std::max(1.0 - after / before, 0.1);

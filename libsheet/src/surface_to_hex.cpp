@@ -761,13 +761,16 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                     say("optimize: " + count_text(summary->still_inverted.size()) + " hexes still inverted; " + count_text(report.released_nodes) +
                         " surface nodes released");
                     OptimizeOptions local = optimizer;
+                    local.time_limit_seconds = remaining();
                     local.local_threshold = 0.2;
                     local.rings = 2 + ring;
                     summary = optimize(mesh, *constraints, local);
                     if (!summary) return summary.error();
                     add(*summary);
                 }
-                if (options.untangle_in_own_size && !summary->still_inverted.empty()) {
+                const bool time_left = limit <= 0.0 || total.total_seconds < limit;
+                if (options.untangle_in_own_size && optimizer.untangle_objective != UntangleObjective::own_size && time_left &&
+                    !summary->still_inverted.empty()) {
                     // What stays inverted is mostly crushed: hexes a hundredth of a cell across where
                     // a wall or a wedge is thinner than the sheets (3torus at 120k). With the
                     // determinants regularised in the length scale, collapsing is downhill for an
@@ -775,6 +778,7 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                     // pushed apart (UntangleObjective::own_size).
                     OptimizeOptions local = optimizer;
                     local.untangle_objective = UntangleObjective::own_size;
+                    local.local_threshold = 0.0;
                     local.local_cells = summary->still_inverted;
                     local.rings = 2;
                     local.time_limit_seconds = remaining();

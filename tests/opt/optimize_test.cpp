@@ -312,42 +312,78 @@ TEST(OptimizeObjectives, OwnSizeUntangles) {
     EXPECT_TRUE(all_finite(mesh));
 }
 
-TEST(OptimizeObjectives, OwnSizeUntanglerPushesACrushedHexApart) {
-    // 145 hexes of 3torus.off meshed at 120k (cells of 0.0275) around one left inverted with
-    // edges of 0.0017 to 0.02 by the surface pipeline. With the determinants regularised in the
-    // mesh's length scale the untangler keeps its input here, even with every node free (that
-    // collapsing is downhill for an inverted corner is hex_terms_test's); with each corner's
-    // regularised in its own size, the hex's nodes and one ring around them are enough.
+// The fixture: 145 hexes of 3torus.off meshed at 120k (cells of 0.0275) around one left inverted
+// with edges of 0.0017 to 0.02 by the surface pipeline, and constraints holding every node but
+// those of the hexes around it (its nodes' hexes) and, with `all_free`, every node free.
+struct CrushedHex {
+    HexMesh mesh;
+    VertexConstraints constraints;
+    std::vector<Vertex> held;
+};
+
+CrushedHex crushed_hex(bool all_free = false) {
     auto data = read_volume(std::string(HEXSHEET_TEST_DATA_DIR) + "/crushed_hex.vtk");
-    ASSERT_TRUE(data) << data.error().message;
+    EXPECT_TRUE(data) << data.error().message;
     auto imported = to_mesh(*data);
-    ASSERT_TRUE(imported) << imported.error().message;
-    HexMesh& mesh = imported->mesh;
+    EXPECT_TRUE(imported) << imported.error().message;
+    HexMesh mesh = std::move(imported->mesh);
     const std::vector<Cell> inverted = inverted_cells(mesh);
-    ASSERT_EQ(inverted.size(), 1u);
+    EXPECT_EQ(inverted.size(), 1u);
     std::set<std::int32_t> region;
-    for (Vertex v : mesh.cell_vertices(inverted[0]))
+    for (Vertex v : mesh.cell_vertices(inverted.at(0)))
         for (Cell c : mesh.vertex_cells(v)) region.insert(c.idx());
     ConstraintOptions hold;
     hold.boundary = BoundaryMode::free;
     hold.fixed_property.clear();
     std::set<std::int32_t> held;
-    for (Cell c : mesh.cells())
-        if (!region.count(c.idx()))
-            for (Vertex v : mesh.cell_vertices(c)) held.insert(v.idx());
+    if (!all_free)
+        for (Cell c : mesh.cells())
+            if (!region.count(c.idx()))
+                for (Vertex v : mesh.cell_vertices(c)) held.insert(v.idx());
     for (std::int32_t v : held) hold.fixed.push_back(Vertex(v));
-    auto constraints = make_constraints(mesh, hold);
-    ASSERT_TRUE(constraints) << constraints.error().message;
-    ASSERT_LT(held.size(), mesh.vertex_count());
+    VertexConstraints constraints = make_constraints(mesh, hold).value();
+    return {std::move(mesh), std::move(constraints), hold.fixed};
+}
+
+TEST(OptimizeObjectives, OwnSizeUntanglerPushesACrushedHexApart) {
+    // With the determinants regularised in the mesh's length scale the untangler keeps its input
+    // here, even with every node free (collapsing is downhill for an inverted corner: see
+    // hex_terms_test); with each corner's regularised in its own size, the nodes of the hexes
+    // around it are enough.
     OptimizeOptions options;
-    options.untangle_objective = UntangleObjective::own_size;
     options.smoothing_start = false;
     options.threads = 1;
-    const std::vector<Vec3> before = positions(mesh);
-    auto r = untangle(mesh, *constraints, options);
+    {
+        CrushedHex free = crushed_hex(true);
+        auto r = untangle(free.mesh, free.constraints, options);
+        ASSERT_TRUE(r) << r.error().message;
+        EXPECT_EQ(cases::inverted_hex_count(free.mesh), 1u) << "the fixture no longer shows the regularised untangler's failure";
+    }
+    CrushedHex c = crushed_hex();
+    ASSERT_LT(c.held.size(), c.mesh.vertex_count());
+    options.untangle_objective = UntangleObjective::own_size;
+    const std::vector<Vec3> before = positions(c.mesh);
+    auto r = untangle(c.mesh, c.constraints, options);
     ASSERT_TRUE(r) << r.error().message;
-    EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
-    for (std::int32_t v : held) EXPECT_EQ(mesh.position(Vertex(v)), before[static_cast<std::size_t>(v)]);
+    EXPECT_EQ(cases::inverted_hex_count(c.mesh), 0u);
+    for (Vertex v : c.held) EXPECT_EQ(c.mesh.position(v), before[static_cast<std::size_t>(v.idx())]);
+}
+
+TEST(OptimizeObjectives, OwnSizeUntanglingThenShapeKeepsTheCrushedHexValid) {
+    // optimize(): the shape phase after the own-size untangling, with both solvers (the trust
+    // region's residuals go through AutoDiff of the templated term).
+    for (SolverKind solver : {SolverKind::lbfgs, SolverKind::trust_region}) {
+        CrushedHex c = crushed_hex();
+        OptimizeOptions options;
+        options.threads = 1;
+        options.solver = solver;
+        options.untangle_objective = UntangleObjective::own_size;
+        auto r = optimize(c.mesh, c.constraints, options);
+        ASSERT_TRUE(r) << r.error().message;
+        EXPECT_EQ(cases::inverted_hex_count(c.mesh), 0u) << (solver == SolverKind::lbfgs ? "lbfgs" : "trust region");
+        EXPECT_GT(r->after.min_scaled_jacobian, 0.0);
+        EXPECT_TRUE(all_finite(c.mesh));
+    }
 }
 
 // ---- constraints ----

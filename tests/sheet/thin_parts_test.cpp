@@ -214,7 +214,7 @@ TriangleArrays slanted_plate() {
     return t;
 }
 
-TEST(SurfaceToHex, HexsLeftInvertedAreUntangledInTheirOwnSize) {
+TEST(SurfaceToHex, HexesLeftInvertedAreUntangledInTheirOwnSize) {
     // A plate 1.3 cells thick, slanted to the grid: after the release some hexes of its sheets
     // stay inverted; untangled once more in their own size, none does.
     const TriangleSurface surface = surface_of(slanted_plate());

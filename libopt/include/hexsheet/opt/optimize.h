@@ -11,7 +11,10 @@
 // 2003): the same objective pulls inverted corners out and then becomes a barrier that keeps
 // them valid. Determinants are measured in units of the mesh's mean edge length cubed, so results
 // do not change when a mesh is scaled. Knupp's untangle metric sum (|d - b| - (d - b))^3, b a
-// fraction of the mean corner determinant, is available for untangling too.
+// fraction of the mean corner determinant, is available for untangling too, and so is the mean
+// ratio with each corner's determinant regularised in its own size: chi(det A / s^3)^(-2/3),
+// s^2 = |A|_F^2 / 3, the same at any scale of A (with one eps for all, a crushed inverted corner
+// costs less the smaller it gets, and stays crushed; UntangleObjective::own_size).
 //
 // Two Ceres configurations: line-search L-BFGS over one gradient problem (the default: memory
 // O(vertices), threaded evaluation), and trust-region Levenberg-Marquardt with sparse Cholesky
