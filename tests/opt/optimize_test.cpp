@@ -287,29 +287,20 @@ TEST(OptimizeObjectives, EachObjectiveGivesItsOwnResult) {
     EXPECT_GT(differ(results[1], results[2]), 1e-4);
 }
 
-TEST(OptimizeObjectives, KnuppUntangles) {
-    HexMesh mesh = cases::perturbed_grid(6, 0.45);
-    ASSERT_GT(cases::inverted_hex_count(mesh), 0u);
-    OptimizeOptions options;
-    options.untangle_objective = UntangleObjective::knupp;
-    options.smoothing_start = false;
-    auto r = untangle(mesh, fixed_boundary(mesh), options);
-    ASSERT_TRUE(r) << r.error().message;
-    EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
-    EXPECT_TRUE(r->still_inverted.empty());
-    EXPECT_TRUE(all_finite(mesh));
-}
-
-TEST(OptimizeObjectives, OwnSizeUntangles) {
-    HexMesh mesh = cases::perturbed_grid(6, 0.45);
-    ASSERT_GT(cases::inverted_hex_count(mesh), 0u);
-    OptimizeOptions options;
-    options.untangle_objective = UntangleObjective::own_size;
-    options.smoothing_start = false;
-    auto r = untangle(mesh, fixed_boundary(mesh), options);
-    ASSERT_TRUE(r) << r.error().message;
-    EXPECT_EQ(cases::inverted_hex_count(mesh), 0u);
-    EXPECT_TRUE(all_finite(mesh));
+TEST(OptimizeObjectives, KnuppAndOwnSizeUntangle) {
+    for (UntangleObjective objective : {UntangleObjective::knupp, UntangleObjective::own_size}) {
+        HexMesh mesh = cases::perturbed_grid(6, 0.45);
+        ASSERT_GT(cases::inverted_hex_count(mesh), 0u);
+        OptimizeOptions options;
+        options.untangle_objective = objective;
+        options.smoothing_start = false;
+        auto r = untangle(mesh, fixed_boundary(mesh), options);
+        ASSERT_TRUE(r) << r.error().message;
+        const char* name = objective == UntangleObjective::knupp ? "knupp" : "own size";
+        EXPECT_EQ(cases::inverted_hex_count(mesh), 0u) << name;
+        EXPECT_TRUE(r->still_inverted.empty()) << name;
+        EXPECT_TRUE(all_finite(mesh)) << name;
+    }
 }
 
 // The fixture: 145 hexes of 3torus.off meshed at 120k (cells of 0.0275) around one left inverted

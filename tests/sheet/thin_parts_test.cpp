@@ -214,15 +214,22 @@ TriangleArrays slanted_plate() {
     return t;
 }
 
-TEST(SurfaceToHex, HexesLeftInvertedAreUntangledInTheirOwnSize) {
-    // A plate 1.3 cells thick, slanted to the grid: after the release some hexes of its sheets
-    // stay inverted; untangled once more in their own size, none does.
-    const TriangleSurface surface = surface_of(slanted_plate());
+// The slanted plate at a cell size that makes it 1.3 cells thick, one thread, no retry, and no
+// own-size untangling of what the release leaves inverted.
+SurfaceToHexOptions plate_options() {
     SurfaceToHexOptions options;
     options.size = 0.1;
     options.threads = 1;
     options.retry_missed = 0.0;
     options.untangle_in_own_size = false;
+    return options;
+}
+
+TEST(SurfaceToHex, HexesLeftInvertedAreUntangledInTheirOwnSize) {
+    // After the release some hexes of the plate's sheets stay inverted; untangled once more in
+    // their own size, none does.
+    const TriangleSurface surface = surface_of(slanted_plate());
+    SurfaceToHexOptions options = plate_options();
     auto left = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(left)) << left.error().message;
     ASSERT_GT(left->report.quality.inverted, 0u) << "the case needs hexes left inverted after the release";
@@ -234,13 +241,9 @@ TEST(SurfaceToHex, HexesLeftInvertedAreUntangledInTheirOwnSize) {
 }
 
 TEST(SurfaceToHex, TheRefinedRetryRunsWhereTheUniformGridLeftHexesInverted) {
-    // The plate above, its hexes left inverted by the release alone.
+    // The plate, its hexes left inverted by the release alone.
     const TriangleSurface surface = surface_of(slanted_plate());
-    SurfaceToHexOptions options;
-    options.size = 0.1;
-    options.threads = 1;
-    options.retry_missed = 0.0;
-    options.untangle_in_own_size = false;
+    SurfaceToHexOptions options = plate_options();
     auto uniform = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     ASSERT_GT(uniform->report.quality.inverted, 0u) << "the case needs a mesh left inverted";
