@@ -768,26 +768,28 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                     if (!summary) return summary.error();
                     add(*summary);
                 }
-                const bool time_left = limit <= 0.0 || total.total_seconds < limit;
-                if (options.untangle_in_own_size && optimizer.untangle_objective != UntangleObjective::own_size && time_left &&
-                    !summary->still_inverted.empty()) {
-                    // What stays inverted is mostly crushed: hexes a hundredth of a cell across where
-                    // a wall or a wedge is thinner than the sheets (3torus at 120k). With the
-                    // determinants regularised in the length scale, collapsing is downhill for an
-                    // inverted corner and those stay; regularised in each corner's own size, they are
-                    // pushed apart (UntangleObjective::own_size).
+                // What stays inverted is mostly crushed: hexes a hundredth of a cell across where a
+                // wall or a wedge is thinner than the sheets (3torus at 120k). With the determinants
+                // regularised in the length scale, collapsing is downhill for an inverted corner and
+                // those stay; regularised in each corner's own size, they are pushed apart
+                // (UntangleObjective::own_size): with two rings of hexes around them, then three, four.
+                for (int rings = 2; rings <= 4; ++rings) {
+                    const bool time_left = limit <= 0.0 || total.total_seconds < limit;
+                    if (!options.untangle_in_own_size || optimizer.untangle_objective == UntangleObjective::own_size || !time_left ||
+                        summary->still_inverted.empty())
+                        break;
                     OptimizeOptions local = optimizer;
                     local.untangle_objective = UntangleObjective::own_size;
                     local.local_threshold = 0.0;
                     local.local_cells = summary->still_inverted;
-                    local.rings = 2;
+                    local.rings = rings;
                     local.time_limit_seconds = remaining();
                     const std::size_t before = summary->still_inverted.size();
                     summary = optimize(mesh, *constraints, local);
                     if (!summary) return summary.error();
                     add(*summary);
-                    say("optimize: " + count_text(before) + " hexes still inverted, untangled in their own size: " +
-                        count_text(summary->still_inverted.size()) + " left");
+                    say("optimize: " + count_text(before) + " hexes still inverted, untangled in their own size with " + std::to_string(rings) +
+                        " rings around them: " + count_text(summary->still_inverted.size()) + " left");
                 }
                 return Ok{};
             };

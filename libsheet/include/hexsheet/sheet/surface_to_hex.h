@@ -145,7 +145,7 @@ struct SurfaceToHexOptions {
     /// The optimiser's time limit, if any, covers all these runs together.
     int max_untangle_rounds = 15;
     /// Hexes still inverted after the release are untangled once more, with the nodes of two rings
-    /// around them, by UntangleObjective::own_size (each corner's determinant regularised in its
+    /// around them (then three, four while some stay inverted), by UntangleObjective::own_size (each corner's determinant regularised in its
     /// own size: a hex crushed where a wall or wedge is thinner than the sheets is pushed apart
     /// instead of left collapsed).
     bool untangle_in_own_size = true;
