@@ -26,7 +26,10 @@ constexpr double acceptable_minimum = 0.3;
 bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable) {
     if (refined.quality.inverted != uniform.quality.inverted) return refined.quality.inverted < uniform.quality.inverted;
     const double floor = std::min(uniform.quality.min_scaled_jacobian, acceptable);
-    return refined.fidelity.hausdorff < uniform.fidelity.hausdorff && refined.quality.min_scaled_jacobian >= floor;
+    if (refined.fidelity.hausdorff < uniform.fidelity.hausdorff && refined.quality.min_scaled_jacobian >= floor) return true;
+    // Nearly as close, and acceptable where the uniform mesh is not.
+    return uniform.quality.min_scaled_jacobian < acceptable && refined.quality.min_scaled_jacobian >= acceptable &&
+           refined.fidelity.hausdorff <= 1.05 * uniform.fidelity.hausdorff;
 }
 
 Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {

@@ -595,6 +595,13 @@ TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQua
     // Farther from the surface: the uniform's (dino: 1.37 -> 1.75 %).
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.321, 0.0137), report(0, 0.35, 0.0175), floor));
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.5, 0.02), report(0, 0.5, 0.02), floor));  // a tie keeps the first
+    // Nearly as close (at most 5 % farther) and lifted to the floor from below it (cow at 120k:
+    // 0.239 / 1.42 % -> 0.363 / 1.43 %); not when farther than that, nor when the uniform's
+    // minimum was acceptable already, nor when the lift stops short of the floor.
+    EXPECT_TRUE(missed_retry_is_better(report(0, 0.239, 0.0142), report(0, 0.363, 0.0143), floor));
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.239, 0.0142), report(0, 0.363, 0.0150), floor));
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.343, 0.0167), report(0, 0.392, 0.0170), floor));  // spool at 30k
+    EXPECT_FALSE(missed_retry_is_better(report(0, 0.2, 0.0142), report(0, 0.29, 0.0143), floor));
 }
 
 }  // namespace

@@ -240,8 +240,11 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
 /// over the uniform grid's (`uniform`): it leaves fewer hexes inverted, or as many and is closer
 /// to the surface (two-sided Hausdorff distance) with a minimum scaled Jacobian no lower than
 /// the smaller of the uniform mesh's and `acceptable` (surface_to_hex passes 0.3, below which
-/// issue 5 counts a mesh as failed). The refinement is for fidelity, and it can cost quality: at
-/// a tip that tapers to a point the refined cells are lost too and the mesh comes out worse.
+/// issue 5 counts a mesh as failed), or, as many inverted, it lifts the minimum from below
+/// `acceptable` to it or above at a Hausdorff distance at most 5 % larger (cow at 120k: 0.239 /
+/// 1.42 % uniform, 0.363 / 1.43 % refined). The refinement is for fidelity, and it can cost
+/// quality: at a tip that tapers to a point the refined cells are lost too and the mesh comes
+/// out worse.
 bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable);
 
 }  // namespace hexsheet
