@@ -216,7 +216,8 @@ void register_mesh(CLI::App& app) {
                         "On a uniform grid: when its solid (repaired, its islands dropped) misses parts of the surface by more than this "
                         "many cells or its mesh keeps hexes inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
                         "inverted, or as many and is closer to the surface without its minimum scaled Jacobian falling below both the "
-                        "first's and 0.3, or at most 5 % farther with its minimum at 0.3 or above where the first's is below (0: never)")
+                        "first's and 0.3, or at most 5 % farther with its minimum at 0.3 or above where the first's is below; where the first mesh is valid with a minimum of 0.3 or more and the refined one has hexes at "
+                        "or below 0.3, mesh a third time with the grid refined around them too, and keep it by the same rule (0: never)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--refine-budget", options->refine_budget,

@@ -1,6 +1,6 @@
 // surface_to_hex: the pipeline, run a second time on a grid refined where the first run's
 // uniform grid missed parts of the surface (a tail thinner than a cell) or left hexes inverted (a
-// wall about a cell thick), keeping the better mesh.
+// wall about a cell thick), and a third time where that refined mesh is poor, keeping the best mesh.
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -21,6 +21,18 @@ namespace hexsheet {
 namespace {
 // Issue 5: a minimum scaled Jacobian below this fails a mesh.
 constexpr double acceptable_minimum = 0.3;
+
+/// The centres of the hexes of `mesh` whose scaled Jacobian is at most `at_most`.
+std::vector<Vec3> centres_of_hexes_below(const HexMesh& mesh, double at_most) {
+    std::vector<Vec3> centres;
+    for (Cell c : mesh.cells())
+        if (const auto p = mesh.cell_points(c); hex_scaled_jacobian(p) <= at_most) {
+            Vec3 centre{0.0, 0.0, 0.0};
+            for (const Vec3& x : p) centre += x / 8.0;
+            centres.push_back(centre);
+        }
+    return centres;
+}
 }  // namespace
 
 bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable) {
@@ -42,14 +54,9 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     if (!first || !uniform || options.retry_missed <= 0.0) return first;
     // Where else the uniform grid failed: the hexes its optimised mesh left inverted, by their
     // centres (a mesh not optimised is tangled by design).
-    std::size_t inverted = 0;
-    for (Cell c : first->mesh.cells())
-        if (const auto p = first->mesh.cell_points(c); options.optimize && hex_scaled_jacobian(p) <= 0.0) {
-            Vec3 centre{0.0, 0.0, 0.0};
-            for (const Vec3& x : p) centre += x / 8.0;
-            refine_at.push_back(centre);
-            ++inverted;
-        }
+    const std::vector<Vec3> inverted_at = options.optimize ? centres_of_hexes_below(first->mesh, 0.0) : std::vector<Vec3>{};
+    const std::size_t inverted = inverted_at.size();
+    refine_at.insert(refine_at.end(), inverted_at.begin(), inverted_at.end());
     const std::size_t missed = first->report.missed_triangles;
     if (missed == 0 && inverted == 0) return first;
 
@@ -58,53 +65,77 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell of the uniform grid's solid";
     if (inverted > 0) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted) + " hexes inverted";
     if (options.progress) options.progress("retry: " + what + ": meshing again with the grid refined around them");
-#if defined(__GLIBC__)
-    // The first run's freed memory goes back to the system before the second run's peak: else the
-    // process's peak counts it twice.
-    malloc_trim(0);
-#endif
     const detail::StageClock clock("refined retry");
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
     again.refine_at = std::move(refine_at);
     again.retry_missed = 0.0;
-    // One time limit for the optimisation of both runs: the second gets what the first left.
+    // One time limit for the optimisation of all the runs: each gets what the ones before left.
     const double limit = options.optimizer.time_limit_seconds;
-    if (limit > 0.0) {
-        const double left = limit - (first->report.optimizer ? first->report.optimizer->total_seconds : 0.0);
-        if (left <= 0.0) {
-            first->report.notes.push_back(what + "; the optimiser's time limit was spent, so the grid was not refined around them");
-            return first;
-        }
-        again.optimizer.time_limit_seconds = left;
-    }
-    auto second = detail::surface_to_hex_once(surface, again);
-    if (!second) {
-        first->report.notes.push_back(what + "; meshing again with the grid refined around them failed (" + second.error().message +
-                                      "): the uniform grid's mesh is kept");
-        first->report.stages.push_back(clock.finish("failed"));
-        first->report.total_seconds += first->report.stages.back().seconds;
-        first->report.peak_rss_bytes = std::max(first->report.peak_rss_bytes, first->report.stages.back().peak_rss_bytes);
-        return first;
-    }
-    const bool keep_refined = missed_retry_is_better(first->report, second->report, acceptable_minimum);
-    SurfaceToHexResult& kept = keep_refined ? *second : *first;
-    const SurfaceToHexReport& other = keep_refined ? first->report : second->report;
+    double spent = first->report.optimizer ? first->report.optimizer->total_seconds : 0.0;
     auto summary = [](const SurfaceToHexReport& r) {
         return std::to_string(r.quality.inverted) + " inverted, min scaled Jacobian " + std::to_string(r.quality.min_scaled_jacobian) +
                ", Hausdorff " + std::to_string(100.0 * r.fidelity.hausdorff_relative()) + " % of the diagonal";
     };
+    SurfaceToHexResult kept = std::move(*first);
+    const std::string uniform_summary = summary(kept.report);
+    const bool uniform_acceptable = kept.report.quality.inverted == 0 && kept.report.quality.min_scaled_jacobian >= acceptable_minimum;
+    std::string kept_name = "uniform";
+    std::string tried;          // what each refined run gave, for the note
+    std::vector<StageReport> not_kept;  // the time of each run not kept, as a stage of its own
+    std::size_t poor_count = 0;
+    // Two refined runs at most. The refined grid is coarser, to keep the hex count, so a part the
+    // uniform grid held well can be held too thinly on it (camel's snout at 30k, min 0.210): where
+    // the uniform mesh was acceptable, the second run refines around the first refined mesh's
+    // hexes at or below the acceptable minimum too.
+    for (int round = 1; round <= 2; ++round) {
+        if (limit > 0.0 && limit - spent <= 0.0) {
+            tried += (tried.empty() ? "" : "; ") + std::string("the optimiser's time limit was spent, so the grid was not refined") + (round > 1 ? " again" : " around them");
+            break;
+        }
+        if (limit > 0.0) again.optimizer.time_limit_seconds = limit - spent;
+#if defined(__GLIBC__)
+        // The freed memory of the run before goes back to the system before this run's peak: else
+        // the process's peak counts it twice.
+        malloc_trim(0);
+#endif
+        const std::string where = round == 1 ? "the grid refined around them gave "
+                                             : "refined again around the " + std::to_string(poor_count) + " hexes of that mesh below " +
+                                                   std::to_string(acceptable_minimum) + ", ";
+        auto next = detail::surface_to_hex_once(surface, again);
+        if (!next) {
+            tried += (tried.empty() ? "" : "; ") + where + "failed (" + next.error().message + ")";
+            break;
+        }
+        spent += next->report.optimizer ? next->report.optimizer->total_seconds : 0.0;
+        tried += (tried.empty() ? "" : "; ") + where + summary(next->report);
+        const std::vector<Vec3> poor = options.optimize ? centres_of_hexes_below(next->mesh, acceptable_minimum) : std::vector<Vec3>{};
+        const bool better = missed_retry_is_better(kept.report, next->report, acceptable_minimum);
+        SurfaceToHexResult& loser = better ? kept : *next;
+        StageReport stage = clock.finish("the " + (better ? kept_name : std::string(round == 1 ? "refined" : "twice refined")) + " grid's run, not kept");
+        stage.seconds = loser.report.total_seconds;
+        stage.peak_rss_bytes = std::max(stage.peak_rss_bytes, loser.report.peak_rss_bytes);
+        not_kept.push_back(std::move(stage));
+        if (better) {
+            kept = std::move(*next);
+            kept_name = round == 1 ? "refined" : "twice refined";
+        }
+        // Only where the uniform mesh was acceptable: below 0.3 already (a sharp edge of a CAD model),
+        // refining around the poor hexes did not lift them (rotor_small, boeing at 30k).
+        if (round == 2 || poor.empty() || !uniform_acceptable) break;
+        poor_count = poor.size();
+        again.refine_at.insert(again.refine_at.end(), poor.begin(), poor.end());
+        if (options.progress) options.progress("retry: the refined grid's mesh has " + std::to_string(poor.size()) + " hexes below " + std::to_string(acceptable_minimum) + ": meshing again with the grid refined around them too");
+    }
     kept.report.missed_triangles = missed;
-    kept.report.notes.push_back(what + ": the grid refined around them gave " + summary(second->report) + "; the uniform grid " +
-                                summary(first->report) + ": the " + (keep_refined ? "refined" : "uniform") + " grid's mesh is kept");
-    // The other run's time, as a stage of its own, so the stages still add up to the total.
-    StageReport stage = clock.finish(std::string("the ") + (keep_refined ? "uniform" : "refined") + " grid's run, not kept");
-    stage.seconds = other.total_seconds;
-    kept.report.stages.push_back(std::move(stage));
-    kept.report.total_seconds += other.total_seconds;
-    kept.report.peak_rss_bytes = std::max(kept.report.peak_rss_bytes, other.peak_rss_bytes);
-    if (options.progress) options.progress(std::string("retry: the ") + (keep_refined ? "refined" : "uniform") + " grid's mesh is kept");
-    return std::move(kept);
+    kept.report.notes.push_back(what + ": " + tried + "; the uniform grid " + uniform_summary + ": the " + kept_name + " grid's mesh is kept");
+    for (StageReport& stage : not_kept) {
+        kept.report.total_seconds += stage.seconds;
+        kept.report.peak_rss_bytes = std::max(kept.report.peak_rss_bytes, stage.peak_rss_bytes);
+        kept.report.stages.push_back(std::move(stage));
+    }
+    if (options.progress) options.progress("retry: the " + kept_name + " grid's mesh is kept");
+    return kept;
 }
 
 }  // namespace hexsheet

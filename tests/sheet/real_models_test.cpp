@@ -2,6 +2,7 @@
 // $HEXSHEET_DATA_DIR, default ~/.cache/hexsheet/data). Skipped, with a message, when absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -81,6 +82,33 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
                                                                   // sixth of a cell).
                                                                   Case{"hand.off", 6000, 0, 0.0225}),
                          [](const auto& info) { return std::filesystem::path(info.param.file).stem().string(); });
+
+// camel.off at 10,000 hexes: the uniform grid misses 831 triangles (legs and ears thinner than a
+// cell: 2.63 % of the diagonal, minimum 0.334). The refined grid, coarser to keep the hex count,
+// holds other thin parts too thinly (minimum 0.121, 3.21 %); refined again around those hexes
+// too, it gives the mesh kept (0.397, 1.78 %). Without the third run the uniform mesh was kept.
+TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
+    const auto path = model("camel.off");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto uniform = mesh_model(path, 10000, 0.0);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    auto result = mesh_model(path, 10000);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const SurfaceToHexReport& r = result->report;
+    ASSERT_FALSE(r.notes.empty());
+    EXPECT_NE(r.notes.back().find("refined again around the"), std::string::npos) << r.notes.back();
+    EXPECT_NE(r.notes.back().find("the twice refined grid's mesh is kept"), std::string::npos) << r.notes.back();
+    EXPECT_TRUE(check(result->mesh).ok());
+    EXPECT_EQ(inverted_hexes(result->mesh), 0u);
+    double min_sj = 1.0;
+    for (Cell cell : result->mesh.cells()) min_sj = std::min(min_sj, hex_scaled_jacobian(result->mesh.cell_points(cell)));
+    EXPECT_GE(min_sj, 0.3);
+    EXPECT_LT(r.fidelity.hausdorff, uniform->report.fidelity.hausdorff);
+    // Both runs not kept are stages of their own.
+    std::size_t not_kept = 0;
+    for (const StageReport& s : r.stages) not_kept += s.name == "refined retry";
+    EXPECT_EQ(not_kept, 2u);
+}
 
 // An open model: the mannequin's one hole is a third of its diagonal across. Before the nodes over
 // it were left off the surface, 4 hexes stayed inverted at this size (24 at 30k); the contract asks

@@ -63,9 +63,12 @@ struct SurfaceToHexOptions {
     /// (mark_missed_parts, as refine_missed), or the mesh has hexes left inverted, the surface is
     /// meshed a second time with refine_missed at this value and refine_at the inverted hexes'
     /// centres, and that mesh is kept if it is better (missed_retry_is_better, with 0.3 as the
-    /// acceptable minimum);
-    /// a note says which was kept. Only models with such parts pay for the second run; the
-    /// optimiser's time limit, if any, covers both runs. 0: never.
+    /// acceptable minimum). Where the uniform mesh is valid with a minimum of 0.3 or more and that
+    /// refined mesh has hexes at or below 0.3 (its grid is coarser, to keep the hex count, and can
+    /// hold a part too thinly that the uniform grid held well), a third run refines around their
+    /// centres too, and is kept if better than the mesh kept so far.
+    /// A note says what each run gave and which was kept. Only models with such parts pay for the
+    /// other runs; the optimiser's time limit, if any, covers all of them. 0: never.
     double retry_missed = 1.25;
     /// The hexes the refinement may add, as a share of target_hexes (fit_refinement_budget): the
     /// thin parts worth most per hex are refined first. 0 or less: no limit (the default: a budget
