@@ -65,7 +65,6 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell of the uniform grid's solid";
     if (inverted > 0) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted) + " hexes inverted";
     if (options.progress) options.progress("retry: " + what + ": meshing again with the grid refined around them");
-    const detail::StageClock clock("refined retry");
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
     again.refine_at = std::move(refine_at);
@@ -83,49 +82,55 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     std::string kept_name = "uniform";
     std::string tried;          // what each refined run gave, for the note
     std::vector<StageReport> not_kept;  // the time of each run not kept, as a stage of its own
-    std::size_t poor_count = 0;
+    std::size_t poor = 0;  // the hexes at or below the acceptable minimum the third run refines around
     // Two refined runs at most. The refined grid is coarser, to keep the hex count, so a part the
     // uniform grid held well can be held too thinly on it (camel's snout at 30k, min 0.210): where
-    // the uniform mesh was acceptable, the second run refines around the first refined mesh's
-    // hexes at or below the acceptable minimum too.
+    // the uniform mesh was acceptable and the refined one is not, a third run refines around the
+    // refined mesh's hexes at or below the acceptable minimum too.
     for (int round = 1; round <= 2; ++round) {
+        const std::string how = round == 1 ? "around them"
+                                           : "again around the " + std::to_string(poor) + " hexes of that mesh at or below " +
+                                                 std::to_string(acceptable_minimum);
         if (limit > 0.0 && limit - spent <= 0.0) {
-            tried += (tried.empty() ? "" : "; ") + std::string("the optimiser's time limit was spent, so the grid was not refined") + (round > 1 ? " again" : " around them");
+            tried += (tried.empty() ? "" : "; ") + std::string("the optimiser's time limit was spent, so the grid was not refined ") + how;
             break;
         }
         if (limit > 0.0) again.optimizer.time_limit_seconds = limit - spent;
+        if (round == 2 && options.progress)
+            options.progress("retry: the refined grid's mesh has " + std::to_string(poor) + " hexes at or below " + std::to_string(acceptable_minimum) +
+                             ": meshing again with the grid refined around them too");
 #if defined(__GLIBC__)
         // The freed memory of the run before goes back to the system before this run's peak: else
         // the process's peak counts it twice.
         malloc_trim(0);
 #endif
-        const std::string where = round == 1 ? "the grid refined around them gave "
-                                             : "refined again around the " + std::to_string(poor_count) + " hexes of that mesh below " +
-                                                   std::to_string(acceptable_minimum) + ", ";
+        const detail::StageClock run_clock("refined retry");
         auto next = detail::surface_to_hex_once(surface, again);
         if (!next) {
-            tried += (tried.empty() ? "" : "; ") + where + "failed (" + next.error().message + ")";
+            tried += (tried.empty() ? "" : "; ") + std::string("meshing with the grid refined ") + how + " failed (" + next.error().message + ")";
+            not_kept.push_back(run_clock.finish("failed"));
             break;
         }
         spent += next->report.optimizer ? next->report.optimizer->total_seconds : 0.0;
-        tried += (tried.empty() ? "" : "; ") + where + summary(next->report);
-        const std::vector<Vec3> poor = options.optimize ? centres_of_hexes_below(next->mesh, acceptable_minimum) : std::vector<Vec3>{};
+        tried += (tried.empty() ? "" : "; ") + std::string(round == 1 ? "the grid refined " : "refined ") + how + " gave " + summary(next->report);
         const bool better = missed_retry_is_better(kept.report, next->report, acceptable_minimum);
+        const std::string next_name = round == 1 ? "refined" : "twice refined";
         SurfaceToHexResult& loser = better ? kept : *next;
-        StageReport stage = clock.finish("the " + (better ? kept_name : std::string(round == 1 ? "refined" : "twice refined")) + " grid's run, not kept");
+        StageReport stage = run_clock.finish("the " + (better ? kept_name : next_name) + " grid's run, not kept");
         stage.seconds = loser.report.total_seconds;
         stage.peak_rss_bytes = std::max(stage.peak_rss_bytes, loser.report.peak_rss_bytes);
         not_kept.push_back(std::move(stage));
+        // Only where the uniform mesh was acceptable: below 0.3 already (at a sharp edge of a CAD
+        // model), refining around the poor hexes did not lift them (rotor_small, boeing at 30k).
+        std::vector<Vec3> poor_at;
+        if (round == 1 && uniform_acceptable && !better && options.optimize) poor_at = centres_of_hexes_below(next->mesh, acceptable_minimum);
         if (better) {
             kept = std::move(*next);
-            kept_name = round == 1 ? "refined" : "twice refined";
+            kept_name = next_name;
         }
-        // Only where the uniform mesh was acceptable: below 0.3 already (a sharp edge of a CAD model),
-        // refining around the poor hexes did not lift them (rotor_small, boeing at 30k).
-        if (round == 2 || poor.empty() || !uniform_acceptable) break;
-        poor_count = poor.size();
-        again.refine_at.insert(again.refine_at.end(), poor.begin(), poor.end());
-        if (options.progress) options.progress("retry: the refined grid's mesh has " + std::to_string(poor.size()) + " hexes below " + std::to_string(acceptable_minimum) + ": meshing again with the grid refined around them too");
+        if (poor_at.empty()) break;
+        poor = poor_at.size();
+        again.refine_at.insert(again.refine_at.end(), poor_at.begin(), poor_at.end());
     }
     kept.report.missed_triangles = missed;
     kept.report.notes.push_back(what + ": " + tried + "; the uniform grid " + uniform_summary + ": the " + kept_name + " grid's mesh is kept");

@@ -92,6 +92,9 @@ TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
     auto uniform = mesh_model(path, 10000, 0.0);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    // The third run is made only where the uniform mesh is acceptable.
+    ASSERT_EQ(uniform->report.quality.inverted, 0u);
+    ASSERT_GE(uniform->report.quality.min_scaled_jacobian, 0.3) << "the case needs an acceptable uniform mesh";
     auto result = mesh_model(path, 10000);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const SurfaceToHexReport& r = result->report;
@@ -104,10 +107,15 @@ TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     for (Cell cell : result->mesh.cells()) min_sj = std::min(min_sj, hex_scaled_jacobian(result->mesh.cell_points(cell)));
     EXPECT_GE(min_sj, 0.3);
     EXPECT_LT(r.fidelity.hausdorff, uniform->report.fidelity.hausdorff);
-    // Both runs not kept are stages of their own.
+    // Both runs not kept are stages of their own, counted in the total.
     std::size_t not_kept = 0;
-    for (const StageReport& s : r.stages) not_kept += s.name == "refined retry";
+    double sum = 0.0;
+    for (const StageReport& s : r.stages) {
+        not_kept += s.name == "refined retry";
+        sum += s.seconds;
+    }
     EXPECT_EQ(not_kept, 2u);
+    EXPECT_LE(sum, r.total_seconds + 1e-9);
 }
 
 // An open model: the mannequin's one hole is a third of its diagonal across. Before the nodes over

@@ -66,7 +66,7 @@ struct SurfaceToHexOptions {
     /// acceptable minimum). Where the uniform mesh is valid with a minimum of 0.3 or more and that
     /// refined mesh has hexes at or below 0.3 (its grid is coarser, to keep the hex count, and can
     /// hold a part too thinly that the uniform grid held well), a third run refines around their
-    /// centres too, and is kept if better than the mesh kept so far.
+    /// centres too (when optimised), and is kept if better than the mesh kept so far.
     /// A note says what each run gave and which was kept. Only models with such parts pay for the
     /// other runs; the optimiser's time limit, if any, covers all of them. 0: never.
     double retry_missed = 1.25;
