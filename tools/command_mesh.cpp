@@ -50,6 +50,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
         {"gap_hexes", r.gap_hexes},
+        {"wall_hexes", r.wall_hexes},
         {"staircase", {{"bumps_removed", r.bumps_removed}, {"dents_filled", r.dents_filled}}},
         {"repair", {{"added", r.repair_added}, {"removed", r.repair_removed}}},
         {"hexes", r.hexes},
@@ -98,7 +99,7 @@ void print_summary(const SurfaceToHexReport& r, const std::string& input, const 
     for (const std::string& n : r.notes) o << "  note       " << n << "\n";
     o << "  grid       " << r.background_hexes << " hexes of size " << general(r.size);
     if (r.refined_cells > 0) o << " (" << r.refined_cells << " cubes refined in 27 at thin parts, " << r.transition_cells << " graded)";
-    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes << " crossed; " << r.gap_hexes << " moved out to open gaps; " << r.bumps_removed
+    o << "; " << r.inside_hexes << " inside, " << r.crossed_hexes << " crossed; " << r.gap_hexes << " moved out to open gaps; " << r.wall_hexes << " moved in to hold thin walls; " << r.bumps_removed
       << " bumps removed, " << r.dents_filled << " dents filled; repair moved " << r.repair_added << " in, " << r.repair_removed << " out\n";
     o << "  result     " << r.hexes << " hexes";
     if (r.solid_hexes != r.hexes) o << " (" << r.solid_hexes << " of material 1)";
@@ -130,7 +131,7 @@ void register_mesh(CLI::App& app) {
                cover_tolerance = defaults.cover_tolerance, cover_reach = defaults.cover_reach, quality_floor = defaults.quality_floor, loosen_reach = defaults.loosen_reach, refine_thin = defaults.refine_thin, refine_missed = defaults.refine_missed,
                retry_missed = defaults.retry_missed,
                refine_budget = defaults.refine_budget,
-               staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls;
+               staircase = defaults.staircase_reach, open_gaps = defaults.open_gaps, gap_walls = defaults.gap_walls, fill_walls = defaults.fill_walls;
         bool pin = defaults.pin_uncovered, hold_surface = !defaults.slide, own_size = defaults.optimizer.own_size,
              no_own_size_retry = !defaults.retry_in_own_size, no_own_size_untangle = !defaults.untangle_in_own_size;
         std::size_t cells = defaults.target_hexes;
@@ -249,6 +250,12 @@ void register_mesh(CLI::App& app) {
                         "it between thinner parts would take their hexes away")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
+    command->add_option("--fill-walls", options->fill_walls,
+                        "Move inside the hexes that the middle of a wall or rod of the solid at most this many cells thick passes through, "
+                        "so a wall thinner than the cells gets no holes; kept only if the repaired solid's boundary is "
+                        "no farther from the surface's genus than without them (0: none; not with the paper's --group modes)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_flag("--own-size", options->own_size,
                       "Judge each hex in its own size (its mean edge length) while untangling and optimising, so hexes much smaller "
                       "than the mean are not collapsed by the untangling's regularisation (always on where --refine-thin refines the "
@@ -314,6 +321,7 @@ void register_mesh(CLI::App& app) {
         so.staircase_reach = options->staircase;
         so.open_gaps = options->open_gaps;
         so.gap_walls = options->gap_walls;
+        so.fill_walls = options->fill_walls;
         so.slide = !options->hold_surface;
         so.threads = options->threads;
         if (!global_options().quiet) so.progress = [](std::string_view line) { progress(std::string(line)); };

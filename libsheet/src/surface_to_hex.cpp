@@ -27,7 +27,9 @@
 #include "hexsheet/sheet/surface_holes.h"
 #include "hexsheet/sheet/pillow.h"
 #include "hexsheet/sheet/thin_gaps.h"
+#include "hexsheet/sheet/thin_walls.h"
 #include "hexsheet/sheet/thin_parts.h"
+#include "settle_solid.h"
 #include "stage_clock.h"
 #include "surface_to_hex_once.h"
 #include "volume_correction.h"
@@ -170,58 +172,6 @@ std::vector<Vertex> place_on_surface(HexMesh& mesh, const std::vector<Vertex>& n
     return left;
 }
 
-// Removes from `inside` every face-connected component of fewer than max(min_hexes, share x the
-// largest component's) hexes: islands of a few hexes (where a thin part of the model holds a cell
-// centre or two) cannot be given a valid sheet; every node of theirs would land on the surface.
-// With `keep_open`, a component with a hex on the background's boundary stays: for the outside
-// hexes it is open to the space beyond (a tunnel through a model that fills its grid), not a cavity.
-// Returns the number of hexes removed and of islands.
-std::pair<std::size_t, std::size_t> remove_islands(const HexMesh& mesh, std::vector<std::uint8_t>& inside, std::size_t min_hexes, double share,
-                                                   bool keep_open = false) {
-    std::vector<std::int32_t> component(mesh.cell_slots(), -1);
-    std::vector<std::size_t> sizes;
-    std::vector<std::uint8_t> open;
-    std::vector<Cell> stack;
-    for (Cell seed : mesh.cells()) {
-        const std::size_t s = static_cast<std::size_t>(seed.idx());
-        if (!inside[s] || component[s] >= 0) continue;
-        const std::int32_t id = static_cast<std::int32_t>(sizes.size());
-        sizes.push_back(0);
-        open.push_back(0);
-        component[s] = id;
-        stack.push_back(seed);
-        while (!stack.empty()) {
-            const Cell c = stack.back();
-            stack.pop_back();
-            ++sizes.back();
-            for (Cell n : mesh.cell_neighbors(c)) {
-                if (!n.is_valid()) {
-                    open.back() = keep_open;
-                    continue;
-                }
-                const std::size_t ns = static_cast<std::size_t>(n.idx());
-                if (inside[ns] && component[ns] < 0) {
-                    component[ns] = id;
-                    stack.push_back(n);
-                }
-            }
-        }
-    }
-    if (sizes.empty()) return {0, 0};
-    const std::size_t largest = *std::max_element(sizes.begin(), sizes.end());
-    // The largest component always stays (a small model at a coarse size is one small component).
-    const std::size_t keep_from = std::min(largest, std::max(min_hexes, static_cast<std::size_t>(share * static_cast<double>(largest))));
-    std::size_t removed = 0, islands = 0;
-    auto drop = [&](std::size_t id) { return sizes[id] < keep_from && !open[id]; };
-    for (std::size_t id = 0; id < sizes.size(); ++id) islands += drop(id);
-    for (std::size_t s = 0; s < component.size(); ++s)
-        if (component[s] >= 0 && drop(static_cast<std::size_t>(component[s]))) {
-            inside[s] = 0;
-            ++removed;
-        }
-    return {removed, islands};
-}
-
 // Pins the surface where the placed mesh misses it: for every surface vertex farther than
 // `tolerance` from the boundary of `solid` (farthest first), the nearest node of the boundary face
 // closest to it moves onto it and is held there through the optimisation (sliding nodes drift off
@@ -336,26 +286,6 @@ ShortOfTheSurface short_of_the_surface(const HexMesh& mesh, std::span<const Cell
         if (short_quad[i]) out.cells.push_back(mesh.halfface_cell(boundary.quads[i]));
     for (double d : distance) out.farthest = std::max(out.farthest, d);
     return out;
-}
-
-// Components and genus of the boundary of `solid` (a closed quad surface: chi = V - E + F with
-// E = 2F, and chi = 2 - 2 genus per component).
-std::pair<std::size_t, int> boundary_topology(const HexMesh& mesh, std::span<const Cell> solid) {
-    const HexSetBoundary boundary = hex_set_boundary(mesh, solid);
-    std::unordered_map<std::int32_t, std::int32_t> parent;
-    std::function<std::int32_t(std::int32_t)> find = [&](std::int32_t x) {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    };
-    for (HalfFace h : boundary.quads) {
-        const auto q = mesh.halfface_vertices(h);
-        for (Vertex v : q) parent.try_emplace(v.idx(), v.idx());
-        for (int i = 1; i < 4; ++i) parent[find(q[i].idx())] = find(q[0].idx());
-    }
-    std::size_t components = 0;
-    for (auto& [v, p] : parent) components += find(v) == v;
-    const long chi = static_cast<long>(parent.size()) - static_cast<long>(boundary.quads.size());  // V - 2F + F
-    return {components, static_cast<int>((2 * static_cast<long>(components) - chi) / 2)};
 }
 
 }  // namespace
@@ -514,11 +444,11 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     detail::StageClock clock_repair("repair");
     std::vector<std::uint8_t> inside = classes.inside;
     std::vector<std::uint8_t> in_gap;
+    // Handles the surface has (unknown: none beyond what the classification gave).
+    const long surface_handles = report.diagnosis.genus ? static_cast<long>(*report.diagnosis.genus) : 0;
     if (options.open_gaps > 0.0 && !classes.paper_mode) {
         GapCells gaps = find_gap_cells(mesh, inside, *surface, winding.value(), options.open_gaps, options.gap_walls, options.threads);
-        // Handles the surface has (unknown: none beyond what the classification gave).
-        const long handles = report.diagnosis.genus ? static_cast<long>(*report.diagnosis.genus) : 0;
-        const GapOpening opened = open_gaps(mesh, inside, gaps, handles);
+        const GapOpening opened = open_gaps(mesh, inside, gaps, surface_handles);
         for (Cell c : mesh.cells()) {
             const std::size_t i = static_cast<std::size_t>(c.idx());
             if (!gaps.in_gap[i]) continue;
@@ -534,41 +464,80 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
             count_text(opened.groups) + " gaps and tunnels thinner than " + std::to_string(options.open_gaps) + " cells" +
             (opened.opened_groups < opened.groups ? " (the rest would split a part off or add a handle)" : ""));
     }
-    if (options.staircase_reach > 0.0) {
-        // In cells of the hex's own size where the grid is refined (a third of the grid's: the
-        // one-cell bumps of a refined thin part are that part).
-        const StaircaseSmoothingReport smoothing = smooth_staircase(mesh, inside, [&](Cell c) {
+    // Walls thinner than the cells, held by the hexes their middles pass through. Kept only if the
+    // settled solid's boundary is no farther from the surface's topology than it is without them:
+    // the staircase and the manifold repair around a wall a cell thick can bore a handle through a
+    // thin part, or close one, where the classification alone does not.
+    std::vector<std::uint8_t> in_wall, without_walls;
+    if (options.fill_walls > 0.0 && !classes.paper_mode) {
+        WallCells walls = find_wall_cells(mesh, inside, *surface, winding.value(), options.fill_walls, options.threads);
+        for (Cell c : mesh.cells()) {
+            const std::size_t i = static_cast<std::size_t>(c.idx());
+            if (walls.in_wall[i] && !in_gap.empty() && in_gap[i]) {
+                walls.in_wall[i] = 0;  // a gap opened through it
+                --walls.count;
+            }
+        }
+        without_walls = inside;
+        const WallFilling filled = fill_walls(mesh, inside, walls, surface_handles);
+        report.wall_hexes = filled.hexes;
+        in_wall = std::move(walls.in_wall);
+        say("walls: " + count_text(filled.hexes) + " hexes moved inside to hold " + count_text(filled.filled_groups) + " of " + count_text(filled.groups) +
+            " walls thinner than " + std::to_string(options.fill_walls) + " cells" +
+            (filled.filled_groups < filled.groups ? " (the rest would add a handle)" : ""));
+    }
+    // The staircase moves a hex only where the surface passes near its centre, in cells of the
+    // hex's own size where the grid is refined (a third of the grid's: the one-cell bumps of a
+    // refined thin part are that part); never a gap's or a wall's.
+    auto staircase = [&](bool walls) -> std::function<bool(Cell)> {
+        if (!(options.staircase_reach > 0.0)) return {};
+        return [&, walls](Cell c) {
             if (!in_gap.empty() && in_gap[static_cast<std::size_t>(c.idx())]) return false;
+            if (walls && in_wall[static_cast<std::size_t>(c.idx())]) return false;
             const Vec3 centre = mesh.cell_centre(c);
             const double reach = options.staircase_reach * (transition_of.empty() ? report.size : std::cbrt(std::abs(hex_volume(mesh.cell_points(c)))));
             return length(surface->closest(centre).point - centre) < reach;
-        });
-        report.bumps_removed = smoothing.removed;
-        report.dents_filled = smoothing.added;
-        say("staircase: " + count_text(smoothing.removed) + " one-cell bumps removed, " + count_text(smoothing.added) + " dents filled");
+        };
+    };
+    const bool walls_filled = report.wall_hexes > 0;
+    // The repair moves other hexes before a wall's.
+    detail::SettledSolid settled = settle_solid(mesh, inside, staircase(walls_filled), [&](Cell c) {
+        return walls_filled && in_wall[static_cast<std::size_t>(c.idx())] ? 0.5 : classes.score(c);
+    });
+    if (walls_filled) {
+        detail::SettledSolid plain = settle_solid(mesh, without_walls, staircase(false), [&](Cell c) { return classes.score(c); });
+        const long components = static_cast<long>(report.diagnosis.components);
+        auto off = [&](const detail::SettledSolid& t) {
+            return std::abs(t.genus - surface_handles) + std::abs(static_cast<long>(t.components) - components);
+        };
+        if (plain.repair.manifold() && (!settled.repair.manifold() || off(plain) < off(settled))) {
+            report.notes.push_back("the " + count_text(report.wall_hexes) + " hexes moved inside to hold walls thinner than the cells were left out: with them " +
+                                   "the solid's boundary had genus " + std::to_string(settled.genus) + " in " + count_text(settled.components) +
+                                   " part(s), without them " + std::to_string(plain.genus) + " in " + count_text(plain.components));
+            say("walls: left out (boundary genus " + std::to_string(settled.genus) + " with them, " + std::to_string(plain.genus) + " without)");
+            report.wall_hexes = 0;
+            inside = std::move(without_walls);
+            settled = plain;
+        }
     }
-    ManifoldRepairReport repair = repair_manifold(mesh, inside, [&](Cell c) { return classes.score(c); });
     classes = CellClassification{};
     winding.reset();
+    report.bumps_removed = settled.staircase.removed;
+    report.dents_filled = settled.staircase.added;
+    if (options.staircase_reach > 0.0)
+        say("staircase: " + count_text(settled.staircase.removed) + " one-cell bumps removed, " + count_text(settled.staircase.added) + " dents filled");
+    const ManifoldRepairReport& repair = settled.repair;
     report.repair_added = repair.added;
     report.repair_removed = repair.removed;
     if (!repair.manifold())
         return make_error(ErrorCode::invalid, "the interface could not be made manifold: " + count_text(repair.remaining_edges) +
                                                   " non-manifold edges and " + count_text(repair.remaining_vertices) + " nodes remain");
-    const auto [island_hexes, islands] = remove_islands(mesh, inside, 27, 0.002);
-    if (islands > 0)
-        report.notes.push_back(count_text(islands) + " island(s) of " + count_text(island_hexes) +
+    if (settled.islands > 0)
+        report.notes.push_back(count_text(settled.islands) + " island(s) of " + count_text(settled.island_hexes) +
                                " hexes dropped: parts of the model too thin for cells of size " + std::to_string(report.size));
-    {
-        // The same for pockets of outside hexes (a tunnel closed at both ends leaves one).
-        std::vector<std::uint8_t> outside(inside.size(), 0);
-        for (Cell c : mesh.cells()) outside[static_cast<std::size_t>(c.idx())] = !inside[static_cast<std::size_t>(c.idx())];
-        const auto [pocket_hexes, pockets] = remove_islands(mesh, outside, 27, 0.002, true);
-        for (Cell c : mesh.cells()) inside[static_cast<std::size_t>(c.idx())] = !outside[static_cast<std::size_t>(c.idx())];
-        if (pockets > 0)
-            report.notes.push_back(count_text(pockets) + " pocket(s) of " + count_text(pocket_hexes) +
-                                   " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
-    }
+    if (settled.pockets > 0)
+        report.notes.push_back(count_text(settled.pockets) + " pocket(s) of " + count_text(settled.pocket_hexes) +
+                               " outside hexes filled: cavities or tunnels too thin for cells of size " + std::to_string(report.size));
     if (seek_missed) {
         // What the solid misses, as it stands after the repair and the islands' removal: a part
         // held only by an island that was dropped (dino's claws at 120k) counts.
@@ -1000,7 +969,7 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     SurfaceFidelityOptions fidelity_options;
     fidelity_options.threads = options.threads;
     report.fidelity = measure_surface_fidelity(mesh, solid_now, *surface, fidelity_options);
-    std::tie(report.boundary_components, report.boundary_genus) = boundary_topology(mesh, solid_now);
+    std::tie(report.boundary_components, report.boundary_genus) = detail::boundary_topology(mesh, solid_now);
     if (report.diagnosis.genus && report.boundary_genus != *report.diagnosis.genus)
         report.notes.push_back("the mesh's boundary has genus " + std::to_string(report.boundary_genus) + ", the surface " +
                                std::to_string(*report.diagnosis.genus) + ": features thinner than the cells (size " + std::to_string(report.size) +

@@ -22,12 +22,14 @@ std::filesystem::path model(const std::string& name) {
 }
 
 // The pipeline with its defaults at `hexes` hexes on the surface in `path`.
-Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed) {
+Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed,
+                                      double fill_walls = SurfaceToHexOptions{}.fill_walls) {
     auto surface = TriangleSurface::read(path.string());
     if (!surface) return surface.error();
     SurfaceToHexOptions options;
     options.target_hexes = hexes;
     options.retry_missed = retry_missed;
+    options.fill_walls = fill_walls;
     return surface_to_hex(*surface, options);
 }
 
@@ -87,15 +89,17 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
 // cell: 2.63 % of the diagonal, minimum 0.334). The refined grid, coarser to keep the hex count,
 // holds other thin parts too thinly (minimum 0.121, 3.21 %); refined again around those hexes
 // too, it gives the mesh kept (0.397, 1.78 %). Without the third run the uniform mesh was kept.
+// The case is the one measured before the wall fill, which is off here (with it the legs' hexes
+// hold more of them on the uniform grid, and its minimum is below 0.3: no third run).
 TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     const auto path = model("camel.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto uniform = mesh_model(path, 10000, 0.0);
+    auto uniform = mesh_model(path, 10000, 0.0, 0.0);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     // The third run is made only where the uniform mesh is acceptable.
     ASSERT_EQ(uniform->report.quality.inverted, 0u);
     ASSERT_GE(uniform->report.quality.min_scaled_jacobian, 0.3) << "the case needs an acceptable uniform mesh";
-    auto result = mesh_model(path, 10000);
+    auto result = mesh_model(path, 10000, SurfaceToHexOptions{}.retry_missed, 0.0);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const SurfaceToHexReport& r = result->report;
     ASSERT_FALSE(r.notes.empty());

@@ -514,12 +514,38 @@ TEST(SurfaceToHex, RefineThinIsNotAppliedWithBothSidesKeptAndSaysSo) {
     EXPECT_TRUE(noted);
 }
 
+TEST(SurfaceToHex, ANeedleThinnerThanACellIsHeldByTheWallFill) {
+    // The needle's axis runs along a line of grid nodes: no cell centre lies in it, and without
+    // the wall fill the mesh stops at the ball.
+    const TriangleSurface surface = surface_of(ball_with_a_needle());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    options.fill_walls = 0.0;
+    auto lost = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(lost)) << lost.error().message;
+    ASSERT_GT(lost->report.fidelity.surface_to_mesh, 0.5) << "the case needs a needle the centre rule loses";
+    options.fill_walls = SurfaceToHexOptions{}.fill_walls;
+    auto held = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(held)) << held.error().message;
+    test::expect_valid(held->mesh, "ball with a needle, its axis held");
+    EXPECT_GT(held->report.wall_hexes, 0u);
+    EXPECT_EQ(held->report.refined_cells, 0u);
+    EXPECT_EQ(held->report.quality.inverted, 0u);
+    EXPECT_EQ(held->report.boundary_genus, 0);
+    EXPECT_LT(held->report.fidelity.surface_to_mesh, 0.5 * lost->report.fidelity.surface_to_mesh);
+}
+
+// The needle's cases of the refinement, with the wall fill off: it would hold the needle on the
+// uniform grid (above).
 TEST(SurfaceToHex, RefiningWhereTheGridMissesTheSurfaceBringsTheMeshToANeedle) {
     const TriangleSurface surface = surface_of(ball_with_a_needle());
     SurfaceToHexOptions options;
     options.size = 0.2;
     options.threads = 1;
     options.retry_missed = 0.0;
+    options.fill_walls = 0.0;
     auto uniform = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     EXPECT_EQ(uniform->report.refined_cells, 0u);
@@ -543,6 +569,7 @@ TEST(SurfaceToHex, WhereTheUniformGridMissesPartsTheRefinedGridsMeshIsKeptWhenBe
     options.size = 0.2;
     options.threads = 1;
     options.retry_missed = 0.0;
+    options.fill_walls = 0.0;
     auto uniform = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     options.retry_missed = 1.5;  // the default's reach and more: the needle's far part is missed by more

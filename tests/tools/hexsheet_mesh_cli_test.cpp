@@ -170,10 +170,11 @@ TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
     // On a uniform grid (no refined retry) the mesh stops at the ball, about 1 short of the
     // needle's tip; with --refine-missed the grid is refined there (reported in the JSON) and the
     // mesh reaches the needle. By default the uniform grid's run is retried so (--retry-missed).
+    // The wall fill is off: it would hold the needle on the uniform grid.
     const auto dir = temp_dir();
     write_ball_and_needle_off(dir / "needle.off");
     auto mesh = [&](const std::string& options) {
-        CommandResult r = run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "needle.vtu").string() + " --size 0.2 --threads 1 --json " + options);
+        CommandResult r = run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "needle.vtu").string() + " --size 0.2 --threads 1 --fill-walls 0 --json " + options);
         EXPECT_EQ(r.status, 0) << r.out;
         auto j = nlohmann::json::parse(r.out, nullptr, false);
         EXPECT_FALSE(j.is_discarded()) << r.out;
@@ -191,7 +192,7 @@ TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
     EXPECT_GT(retried["refinement"].value("refined_cells", -1), 0);
     EXPECT_LT(retried.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
     EXPECT_NE(retried["notes"].dump().find("the refined grid's mesh is kept"), std::string::npos) << retried["notes"].dump();
-    for (const char* bad : {" --refine-missed -1", " --retry-missed -1"})
+    for (const char* bad : {" --refine-missed -1", " --retry-missed -1", " --fill-walls -1"})
         EXPECT_NE(run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "x.vtu").string() + bad).status, 0) << bad;
 }
 

@@ -1,0 +1,28 @@
+// Internal to libsheet: the topology of a set of hexes, judged as the union of its closed hexes,
+// for the moves that must not change it beyond what the surface has (thin_gaps.cpp, thin_walls.cpp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hexsheet/hex/mesh.h"
+
+namespace hexsheet::detail {
+
+/// Euler characteristic and parts (components through shared nodes) of the union of the closed
+/// hexes of a set. Its handles are parts minus Euler characteristic: cavities (which the pipeline
+/// fills) are not counted.
+struct SetTopology {
+    long euler = 0;
+    long parts = 0;
+    long handles() const { return parts - euler; }
+};
+
+/// The topology of the hexes where `in` (one flag per cell slot) is set. Cost: a pass over them.
+SetTopology set_topology(const HexMesh& mesh, const std::vector<std::uint8_t>& in);
+
+/// The hexes where `flags` is set, in groups connected through shared nodes, in the order of
+/// their first hex.
+std::vector<std::vector<Cell>> node_connected_groups(const HexMesh& mesh, const std::vector<std::uint8_t>& flags);
+
+}  // namespace hexsheet::detail
