@@ -252,8 +252,9 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--fill-walls", options->fill_walls,
                         "Move inside the hexes that the middle of a wall or rod of the solid at most this many cells thick passes through, "
-                        "so a wall thinner than the cells gets no holes; kept only if the repaired solid's boundary is "
-                        "no farther from the surface's genus than without them (0: none; not with the paper's --group modes)")
+                        "so a wall thinner than the cells gets no holes; groups of them that would add a handle stay out, and the rest are kept only if "
+                        "the repaired solid's boundary is no farther from the surface's genus and parts than without them (0: none; not with "
+                        "the paper's --group modes)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_flag("--own-size", options->own_size,

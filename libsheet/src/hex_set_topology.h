@@ -10,15 +10,16 @@
 namespace hexsheet::detail {
 
 /// Euler characteristic and parts (components through shared nodes) of the union of the closed
-/// hexes of a set. Its handles are parts minus Euler characteristic: cavities (which the pipeline
-/// fills) are not counted.
+/// hexes of a set. Its handles are parts minus Euler characteristic: loops minus cavities (each
+/// cavity adds one to the Euler characteristic; the pipeline fills only small ones).
 struct SetTopology {
     long euler = 0;
     long parts = 0;
     long handles() const { return parts - euler; }
 };
 
-/// The topology of the hexes where `in` (one flag per cell slot) is set. Cost: a pass over them.
+/// The topology of the hexes where `in` (one flag per cell slot) is set. Cost: a pass over the
+/// mesh's cells and nodes.
 SetTopology set_topology(const HexMesh& mesh, const std::vector<std::uint8_t>& in);
 
 /// The hexes where `flags` is set, in groups connected through shared nodes, in the order of

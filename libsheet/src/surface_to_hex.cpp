@@ -473,8 +473,10 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
         WallCells walls = find_wall_cells(mesh, inside, *surface, winding.value(), options.fill_walls, options.threads);
         for (Cell c : mesh.cells()) {
             const std::size_t i = static_cast<std::size_t>(c.idx());
-            if (walls.in_wall[i] && !in_gap.empty() && in_gap[i]) {
-                walls.in_wall[i] = 0;  // a gap opened through it
+            // Not where a gap was opened through it, nor a hex of a refined grid's transition
+            // templates, which go in or out whole (group_transition_templates).
+            if (walls.in_wall[i] && ((!in_gap.empty() && in_gap[i]) || (!transition_of.empty() && transition_of[i] >= 0))) {
+                walls.in_wall[i] = 0;
                 --walls.count;
             }
         }
@@ -506,15 +508,21 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     });
     if (walls_filled) {
         detail::SettledSolid plain = settle_solid(mesh, without_walls, staircase(false), [&](Cell c) { return classes.score(c); });
+        // Against the surface's genus and parts where it has them (closed, manifold, oriented);
+        // otherwise fewer handles are better.
+        const bool known = report.diagnosis.genus.has_value();
         const long components = static_cast<long>(report.diagnosis.components);
         auto off = [&](const detail::SettledSolid& t) {
-            return std::abs(t.genus - surface_handles) + std::abs(static_cast<long>(t.components) - components);
+            return std::abs(t.genus - surface_handles) + (known ? std::abs(static_cast<long>(t.components) - components) : 0);
         };
         if (plain.repair.manifold() && (!settled.repair.manifold() || off(plain) < off(settled))) {
+            const std::string with = settled.repair.manifold() ? "the solid's boundary had genus " + std::to_string(settled.genus) + " in " +
+                                                                      count_text(settled.components) + " part(s)"
+                                                                : "the interface could not be made manifold";
             report.notes.push_back("the " + count_text(report.wall_hexes) + " hexes moved inside to hold walls thinner than the cells were left out: with them " +
-                                   "the solid's boundary had genus " + std::to_string(settled.genus) + " in " + count_text(settled.components) +
-                                   " part(s), without them " + std::to_string(plain.genus) + " in " + count_text(plain.components));
-            say("walls: left out (boundary genus " + std::to_string(settled.genus) + " with them, " + std::to_string(plain.genus) + " without)");
+                                   with + ", without them the boundary has genus " + std::to_string(plain.genus) + " in " + count_text(plain.components) +
+                                   " part(s)" + (known ? ", the surface's " + std::to_string(surface_handles) + " in " + count_text(report.diagnosis.components) : ""));
+            say("walls: left out (" + with + "; without them genus " + std::to_string(plain.genus) + ")");
             report.wall_hexes = 0;
             inside = std::move(without_walls);
             settled = plain;

@@ -65,6 +65,9 @@ WallCells find_wall_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& 
 
 WallFilling fill_walls(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, WallCells& walls, long max_handles) {
     WallFilling out;
+    // Only hexes outside the set are moved (a flag on one inside means nothing to do).
+    for (Cell c : mesh.cells())
+        if (in_set[static_cast<std::size_t>(c.idx())]) walls.in_wall[static_cast<std::size_t>(c.idx())] = 0;
     std::vector<std::vector<Cell>> groups = detail::node_connected_groups(mesh, walls.in_wall);
     out.groups = groups.size();
     std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
@@ -81,9 +84,9 @@ WallFilling fill_walls(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, W
                 in_set[static_cast<std::size_t>(c.idx())] = 0;
                 walls.in_wall[static_cast<std::size_t>(c.idx())] = 0;
             }
-            walls.count -= group.size();
         }
     }
+    walls.count = out.hexes;
     return out;
 }
 

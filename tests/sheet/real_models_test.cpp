@@ -122,6 +122,38 @@ TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     EXPECT_LE(sum, r.total_seconds + 1e-9);
 }
 
+// bunny00.off at 6,000 hexes: the wall fill finds thin walls in the ears, but with their hexes the
+// settled solid's boundary has genus 2 (the repair threads the ear's layer) where the surface and
+// the solid without them have 0. They are left out, and the mesh is the one without the fill. The
+// choice is made before the optimisation, which is not run here.
+TEST(RealModelWalls, BunnysEarsAreLeftAsTheCentreRuleHoldsThemWhereTheirWallsWouldAddHandles) {
+    const auto path = model("bunny00.off");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = 6000;
+    options.retry_missed = 0.0;
+    options.optimize = false;
+    options.fill_walls = 0.0;
+    auto without = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(without)) << without.error().message;
+    ASSERT_EQ(without->report.boundary_genus, 0);
+    options.fill_walls = SurfaceToHexOptions{}.fill_walls;
+    auto result = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const SurfaceToHexReport& r = result->report;
+    EXPECT_EQ(r.wall_hexes, 0u);
+    bool noted = false;
+    for (const std::string& n : r.notes) noted = noted || n.find("were left out") != std::string::npos;
+    EXPECT_TRUE(noted) << "the walls were kept, or left out without a note";
+    EXPECT_EQ(r.boundary_genus, 0);
+    ASSERT_EQ(result->mesh.cell_count(), without->mesh.cell_count());
+    EXPECT_EQ(result->mesh.vertex_count(), without->mesh.vertex_count());
+    EXPECT_NEAR(r.quality.min_scaled_jacobian, without->report.quality.min_scaled_jacobian, 1e-12);
+    EXPECT_NEAR(r.fidelity.hausdorff, without->report.fidelity.hausdorff, 1e-12);
+}
+
 // An open model: the mannequin's one hole is a third of its diagonal across. Before the nodes over
 // it were left off the surface, 4 hexes stayed inverted at this size (24 at 30k); the contract asks
 // an open surface for a valid mesh or a clear refusal.

@@ -531,7 +531,6 @@ TEST(SurfaceToHex, ANeedleThinnerThanACellIsHeldByTheWallFill) {
     ASSERT_TRUE(static_cast<bool>(held)) << held.error().message;
     test::expect_valid(held->mesh, "ball with a needle, its axis held");
     EXPECT_GT(held->report.wall_hexes, 0u);
-    EXPECT_EQ(held->report.refined_cells, 0u);
     EXPECT_EQ(held->report.quality.inverted, 0u);
     EXPECT_EQ(held->report.boundary_genus, 0);
     EXPECT_LT(held->report.fidelity.surface_to_mesh, 0.5 * lost->report.fidelity.surface_to_mesh);

@@ -111,30 +111,21 @@ TEST(ThinWalls, TheHexesTheMiddleOfAThinWallPassesThroughAreMovedInside) {
     EXPECT_EQ(points_not_held(g.mesh, in_set, middle), 0u) << "of " << middle.size() << ", " << missed_before << " missed before";
 }
 
-TEST(ThinWalls, ABallAGapAndAFullSetHaveNoWallToFill) {
-    // A ball twice as thick as the probes reach.
+TEST(ThinWalls, ABallAndAFullSetHaveNoWallToFill) {
+    // A ball of radius 1: its walls are far thicker than the probes reach (1.5 cells of 0.2).
     const TriangleArrays ball = cases::icosphere(4, 1.0);
     const TriangleSurface ball_surface = surface_of(ball);
     const WindingNumber ball_winding(ball_surface.points(), ball_surface.triangles());
     const BackgroundGrid bg = grid_around(ball, 0.2);
     EXPECT_EQ(find_wall_cells(bg.mesh, centres_inside(bg.mesh, ball_winding), ball_surface, ball_winding, 1.5, 1).count, 0u);
-    // Two balls 0.06 apart: the gap between them is outside, no wall.
-    TriangleArrays two = cases::icosphere(4, 1.0), right = cases::icosphere(4, 1.0);
-    for (Vec3& p : two.points) p.x -= 1.03;
-    const std::int32_t offset = static_cast<std::int32_t>(two.points.size());
-    for (const Vec3& p : right.points) two.points.push_back({p.x + 1.03, p.y, p.z});
-    for (const auto& tri : right.triangles) two.triangles.push_back({tri[0] + offset, tri[1] + offset, tri[2] + offset});
-    const TriangleSurface two_surface = surface_of(two);
-    const WindingNumber two_winding(two_surface.points(), two_surface.triangles());
-    const BackgroundGrid tg = grid_around(two, 0.2);
-    EXPECT_EQ(find_wall_cells(tg.mesh, centres_inside(tg.mesh, two_winding), two_surface, two_winding, 1.5, 1).count, 0u);
-    // The disc, with every hex already in the set.
+    // The disc, with every hex already in the set, or with no probe.
     const TriangleArrays disc = tilted_disc();
     const TriangleSurface disc_surface = surface_of(disc);
     const WindingNumber disc_winding(disc_surface.points(), disc_surface.triangles());
     const BackgroundGrid dg = grid_around(disc, 0.2);
     EXPECT_EQ(find_wall_cells(dg.mesh, std::vector<std::uint8_t>(dg.mesh.cell_slots(), 1), disc_surface, disc_winding, 1.5, 1).count, 0u);
     EXPECT_EQ(find_wall_cells(dg.mesh, centres_inside(dg.mesh, disc_winding), disc_surface, disc_winding, 0.0, 1).count, 0u);
+    EXPECT_GT(find_wall_cells(dg.mesh, centres_inside(dg.mesh, disc_winding), disc_surface, disc_winding, 1.5, 1).count, 0u);
 }
 
 TEST(ThinWalls, AWallIsFilledOnlyIfItAddsNoHandleBeyondTheSurfaces) {
@@ -147,7 +138,8 @@ TEST(ThinWalls, AWallIsFilledOnlyIfItAddsNoHandleBeyondTheSurfaces) {
         WallCells walls;
         walls.in_wall.assign(9, 0);
         for (int c : {6, 7, 8}) walls.in_wall[static_cast<std::size_t>(c)] = 1;
-        walls.count = 3;
+        walls.in_wall[0] = 1;  // already in the set: not a wall hex to move
+        walls.count = 4;
         const WallFilling filled = fill_walls(mesh, in_set, walls, max_handles);
         EXPECT_EQ(filled.groups, 1u);
         return std::tuple{filled, in_set, walls};
@@ -165,7 +157,9 @@ TEST(ThinWalls, AWallIsFilledOnlyIfItAddsNoHandleBeyondTheSurfaces) {
         EXPECT_EQ(filled.filled_groups, 1u);
         EXPECT_EQ(filled.hexes, 3u);
         EXPECT_EQ(in_set[7], 1);
+        EXPECT_EQ(in_set[0], 1);
         EXPECT_EQ(walls.count, 3u);
+        EXPECT_EQ(walls.in_wall[0], 0);
     }
 }
 

@@ -192,6 +192,14 @@ TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
     EXPECT_GT(retried["refinement"].value("refined_cells", -1), 0);
     EXPECT_LT(retried.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
     EXPECT_NE(retried["notes"].dump().find("the refined grid's mesh is kept"), std::string::npos) << retried["notes"].dump();
+    // By default the wall fill holds the needle's axis on the uniform grid; the JSON says how.
+    CommandResult walled = run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "needle.vtu").string() + " --size 0.2 --threads 1 --retry-missed 0 --json");
+    ASSERT_EQ(walled.status, 0) << walled.out;
+    const auto w = nlohmann::json::parse(walled.out, nullptr, false);
+    ASSERT_FALSE(w.is_discarded()) << walled.out;
+    EXPECT_GT(w.value("wall_hexes", -1), 0);
+    EXPECT_EQ(uniform.value("wall_hexes", -1), 0);
+    EXPECT_LT(w.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
     for (const char* bad : {" --refine-missed -1", " --retry-missed -1", " --fill-walls -1"})
         EXPECT_NE(run("mesh " + (dir / "needle.off").string() + " -o " + (dir / "x.vtu").string() + bad).status, 0) << bad;
 }

@@ -101,13 +101,14 @@ struct SurfaceToHexOptions {
     /// between thinner parts (fingers, antler tines) opening it takes their hexes away.
     double gap_walls = 1.0;
     /// Hexes outside that the middle of a wall or rod of the solid at most this many cells thick
-    /// passes through are moved inside after the gaps are opened (find_wall_cells, fill_walls; not a
-    /// gap's hexes), so a wall thinner than the cells (a hollow part's shell) is held by a layer of
-    /// hexes and the mesh gets no holes through it. They are
-    /// kept only if the solid, once settled (staircase, manifold repair, islands), has a boundary
-    /// no farther from the surface's genus and parts than without them (a note says when they are
-    /// left out): around a thin part the repair can bore a handle through them. Only with
-    /// GroupRule::winding or fraction. 0: none.
+    /// passes through are moved inside after the gaps are opened (find_wall_cells; not a gap's
+    /// hexes, nor a refined grid's transition templates), so a wall thinner than the cells (a
+    /// hollow part's shell) is held by a layer of hexes and the mesh gets no holes through it.
+    /// Groups of them that would add a handle stay out (fill_walls). The rest are kept only if the
+    /// solid, once settled (staircase, manifold repair, islands, pockets), has a boundary no
+    /// farther from the surface's genus and parts than without them (genus only, against 0, where
+    /// the surface's is not known; a note says when they are left out): around a thin part the
+    /// repair can bore a handle through them. Only with GroupRule::winding or fraction. 0: none.
     double fill_walls = 1.5;
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
@@ -206,7 +207,7 @@ struct SurfaceToHexReport {
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t gap_hexes = 0;       ///< hexes moved outside to open thin gaps and tunnels (open_gaps)
-    std::size_t wall_hexes = 0;      ///< hexes moved inside to hold walls thinner than the cells (fill_walls)
+    std::size_t wall_hexes = 0;      ///< hexes moved inside to hold walls thinner than the cells (fill_walls); 0 where they were left out (a note says why)
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface

@@ -51,8 +51,8 @@ struct GapOpening {
 /// detection misjudged (across a self-intersection, between a part and one only touching it)
 /// would otherwise cut a part off or bore a tunnel the surface does not have. The set is judged
 /// as the union of its closed hexes: parts are its components through shared nodes, and its
-/// handles are parts minus Euler characteristic (cavities, which the pipeline fills, are not
-/// counted). Cost: a pass over the set's hexes per group.
+/// handles are parts minus Euler characteristic (loops minus cavities; the pipeline fills only
+/// small cavities). Cost: a pass over the mesh's cells and nodes per group.
 GapOpening open_gaps(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, const GapCells& gaps, long max_handles);
 
 }  // namespace hexsheet

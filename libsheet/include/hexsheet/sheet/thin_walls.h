@@ -1,10 +1,10 @@
 // Walls thinner than a cell or two, held before the sheets. A per-hex rule at the hex's centre
 // keeps a wall only where its centres happen to fall inside it: a wall thinner than a cell, or
 // thinner than the cell's diagonal at an angle to the grid, loses the hexes between them, and the
-// mesh gets holes through it (a hollow rotor's lid at 30k hexes: genus 17 against 1). The hexes the
-// middle of such a wall passes through are moved inside, so the wall is held by a layer of hexes
-// wherever it is; the sheets and the placement then bring that layer's faces onto the wall's two
-// sides. The dual of thin_gaps.h.
+// mesh gets holes through it (a hollow rotor at 30k hexes: a boundary of genus 12 to 17 against the
+// surface's 1). The hexes the middle of such a wall passes through are moved inside, so the wall
+// is held by a layer of hexes wherever it is; the sheets and the placement then bring that
+// layer's faces onto the wall's two sides. The dual of thin_gaps.h.
 #pragma once
 
 #include <cstdint>
@@ -42,12 +42,15 @@ struct WallFilling {
     std::size_t hexes = 0;          ///< hexes moved inside
 };
 
-/// Moves the groups of `walls` (hexes connected through shared nodes) into `in_set`, largest
-/// first, each only if the set gets no more handles than `max_handles` (the surface's genus; with
-/// more already, none are added): a middle found across two parts that only touch, or across a
-/// self-intersection, would otherwise bridge a loop the surface does not have. The set is judged
-/// as open_gaps judges it (thin_gaps.h). Clears the flags of `walls` left out. Cost: a pass over
-/// the set's hexes per group.
+/// Moves the groups of `walls` (hexes outside `in_set` connected through shared nodes; flags on
+/// hexes already in the set are cleared) into `in_set`, largest first, each only if the set gets
+/// no more handles than `max_handles` (the surface's genus; with more already, none are added): a
+/// middle found across a self-intersection, or a layer a repair would thread, could otherwise
+/// bridge a loop the surface does not have. The set is judged as open_gaps judges it (thin_gaps.h;
+/// a cavity counts as minus one handle, so a group that closes a shell passes). Only that way: a
+/// group that closes a hole of the surface, or joins two parts, passes too (the pipeline judges
+/// the settled solid as a whole). Clears the flags of the groups left out and sets walls.count to
+/// the hexes moved. Cost: a pass over the mesh's cells and nodes per group.
 WallFilling fill_walls(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, WallCells& walls, long max_handles);
 
 }  // namespace hexsheet
