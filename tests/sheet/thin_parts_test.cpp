@@ -214,15 +214,31 @@ TriangleArrays slanted_plate() {
     return t;
 }
 
-// The slanted plate at a cell size that makes it 1.3 cells thick, one thread, no retry, and no
-// own-size untangling of what the release leaves inverted.
+// The slanted plate at a cell size that makes it 1.3 cells thick, one thread, no retry, no
+// own-size untangling of what the release leaves inverted, and no wall fill (with it no hex is
+// left inverted: below).
 SurfaceToHexOptions plate_options() {
     SurfaceToHexOptions options;
     options.size = 0.1;
     options.threads = 1;
     options.retry_missed = 0.0;
     options.untangle_in_own_size = false;
+    options.fill_walls = 0.0;
     return options;
+}
+
+TEST(SurfaceToHex, TheSlantedPlatesWallHeldByItsMiddlesHexesLeavesNoHexInverted) {
+    const TriangleSurface surface = surface_of(slanted_plate());
+    SurfaceToHexOptions options = plate_options();
+    auto left = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(left)) << left.error().message;
+    ASSERT_GT(left->report.quality.inverted, 0u) << "the case needs hexes left inverted without the wall fill";
+    options.fill_walls = SurfaceToHexOptions{}.fill_walls;
+    auto held = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(held)) << held.error().message;
+    test::expect_valid(held->mesh, "slanted plate, its wall held");
+    EXPECT_GT(held->report.wall_hexes, 0u);
+    EXPECT_EQ(held->report.quality.inverted, 0u);
 }
 
 TEST(SurfaceToHex, HexesLeftInvertedAreUntangledInTheirOwnSize) {
