@@ -22,14 +22,12 @@ std::filesystem::path model(const std::string& name) {
 }
 
 // The pipeline with its defaults at `hexes` hexes on the surface in `path`.
-Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed,
-                                      double fill_walls = SurfaceToHexOptions{}.fill_walls) {
+Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed) {
     auto surface = TriangleSurface::read(path.string());
     if (!surface) return surface.error();
     SurfaceToHexOptions options;
     options.target_hexes = hexes;
     options.retry_missed = retry_missed;
-    options.fill_walls = fill_walls;
     return surface_to_hex(*surface, options);
 }
 
@@ -85,21 +83,20 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
                                                                   Case{"hand.off", 6000, 0, 0.0225}),
                          [](const auto& info) { return std::filesystem::path(info.param.file).stem().string(); });
 
-// camel.off at 10,000 hexes: the uniform grid misses 831 triangles (legs and ears thinner than a
-// cell: 2.63 % of the diagonal, minimum 0.334). The refined grid, coarser to keep the hex count,
-// holds other thin parts too thinly (minimum 0.121, 3.21 %); refined again around those hexes
-// too, it gives the mesh kept (0.397, 1.78 %). Without the third run the uniform mesh was kept.
-// The case is the one measured before the wall fill, which is off here (with it the legs' hexes
-// hold more of them on the uniform grid, and its minimum is below 0.3: no third run).
+// camel.off at 10,000 hexes: the uniform grid's solid misses 232 triangles (legs and ears thinner
+// than a cell) by more than 1.25 cells: 2.86 % of the diagonal, minimum 0.399. The refined grid, coarser to keep the hex count, holds other thin parts
+// too thinly (minimum 0.261, 1.94 %); refined again around those hexes too, it gives the mesh
+// kept (0.401, 2.13 %). Without the third run the uniform mesh would be kept. (Before the wall
+// fill: 831 triangles missed, 0.334 / 2.63 %, 0.121 / 3.21 %, and 0.397 / 1.78 % kept.)
 TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     const auto path = model("camel.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto uniform = mesh_model(path, 10000, 0.0, 0.0);
+    auto uniform = mesh_model(path, 10000, 0.0);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     // The third run is made only where the uniform mesh is acceptable.
     ASSERT_EQ(uniform->report.quality.inverted, 0u);
     ASSERT_GE(uniform->report.quality.min_scaled_jacobian, 0.3) << "the case needs an acceptable uniform mesh";
-    auto result = mesh_model(path, 10000, SurfaceToHexOptions{}.retry_missed, 0.0);
+    auto result = mesh_model(path, 10000);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const SurfaceToHexReport& r = result->report;
     ASSERT_FALSE(r.notes.empty());
