@@ -1,14 +1,13 @@
 #include "hexsheet/sheet/thin_gaps.h"
 
 #include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include "cell_locator.h"
 #include "hex_set_topology.h"
+#include "thin_probe.h"
 
 namespace hexsheet {
 
@@ -21,11 +20,6 @@ GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in
     const double h = locator.size();
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-    // Samples of the surface (triangle centres, more on triangles larger than half a cell), each
-    // looking across its outward normal for a wall facing back; the middle between the two walls.
-    const auto points = surface.points();
-    const auto triangles = surface.triangles();
-    std::vector<std::vector<Vec3>> middles(triangles.size());
     const double probe_max = max_width * h;
     // Whether the solid below a wall is thinner than `solid_cells` cells: a point below it at
     // that depth, a half or a quarter of it lies nearer than 0.9 of its depth to a part of the
@@ -38,42 +32,13 @@ GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in
         }
         return false;
     };
-    tbb::parallel_for(std::size_t{0}, triangles.size(), [&](std::size_t t) {
-        const auto& tri = triangles[t];
-        const Vec3 a = points[static_cast<std::size_t>(tri[0])], b = points[static_cast<std::size_t>(tri[1])], c = points[static_cast<std::size_t>(tri[2])];
-        const Vec3 n = cross(b - a, c - a);
-        const double area2 = length(n);
-        if (!(area2 > 0.0)) return;
-        const Vec3 normal = n / area2;
-        detail::for_each_triangle_sample(a, b, c, 0.5 * h, [&](const Vec3& s) {
-            // The farthest probe first: no part of the surface lies within its distance r of
-            // it, and a nearer probe at d finds a wall only within 0.9 d of itself, a ball
-            // inside that empty one when r >= probe_max - 0.1 d (what a flat or convex
-            // stretch gives: r = probe_max). Such probes are not made; the result is the same.
-            const SurfacePoint farthest = surface.closest(s + normal * probe_max);
-            for (double d = 0.125 * probe_max; d <= probe_max * (1.0 + 1e-12); d *= 2.0) {
-                const bool last = d >= probe_max * (1.0 - 1e-12);
-                if (!last && farthest.distance >= probe_max - 0.1 * d) continue;
-                const SurfacePoint other = last ? farthest : surface.closest(s + normal * d);
-                if (!(other.distance < 0.9 * d) || !(dot(other.normal, normal) < -0.8)) continue;
-                if (thin_below(s, normal) || thin_below(other.point, other.normal)) break;
-                middles[t].push_back((s + other.point) * 0.5);
-                break;
-            }
-        });
+    // Samples of the surface (triangle centres, more on triangles larger than half a cell), each
+    // looking across its outward normal for a wall facing back; the middle between the two walls.
+    const std::vector<Vec3> middles = detail::middles_across(surface, 0.5 * h, probe_max, 1.0, [&](const Vec3& s, const Vec3& normal, const SurfacePoint& other) {
+        return !thin_below(s, normal) && !thin_below(other.point, other.normal);
     });
-    std::vector<Vec3> queries;
-    for (const auto& m : middles) queries.insert(queries.end(), m.begin(), m.end());
-    middles = {};
-    const std::vector<double> w = winding.at(queries, threads);
-    for (std::size_t q = 0; q < queries.size(); ++q) {
-        if (!(w[q] < 0.5)) continue;
-        locator.for_each_holding(queries[q], [&](Cell cell) {
-            std::uint8_t& flag = out.in_gap[static_cast<std::size_t>(cell.idx())];
-            out.count += !flag;
-            flag = 1;
-        });
-    }
+    const std::vector<double> w = winding.at(middles, threads);
+    out.count = detail::flag_holding(locator, middles, [&](std::size_t i) { return w[i] < 0.5; }, out.in_gap);
     return out;
 }
 
