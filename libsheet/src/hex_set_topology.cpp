@@ -1,5 +1,7 @@
 #include "hex_set_topology.h"
 
+#include <algorithm>
+
 namespace hexsheet::detail {
 
 SetTopology set_topology(const HexMesh& mesh, const std::vector<std::uint8_t>& in) {
@@ -52,6 +54,28 @@ std::vector<std::vector<Cell>> node_connected_groups(const HexMesh& mesh, const 
         groups.push_back(std::move(group));
     }
     return groups;
+}
+
+GroupMoves move_groups(const HexMesh& mesh, std::vector<std::uint8_t>& in, const std::vector<std::uint8_t>& flags, std::uint8_t value,
+                       const std::function<bool(const SetTopology& before, const SetTopology& after)>& keep) {
+    GroupMoves out;
+    std::vector<std::vector<Cell>> groups = node_connected_groups(mesh, flags);
+    out.groups = groups.size();
+    std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+    SetTopology now = set_topology(mesh, in);
+    const std::uint8_t undo = value ? 0 : 1;
+    for (const std::vector<Cell>& group : groups) {
+        for (Cell c : group) in[static_cast<std::size_t>(c.idx())] = value;
+        const SetTopology next = set_topology(mesh, in);
+        if (keep(now, next)) {
+            now = next;
+            ++out.moved;
+            out.hexes += group.size();
+        } else {
+            for (Cell c : group) in[static_cast<std::size_t>(c.idx())] = undo;
+        }
+    }
+    return out;
 }
 
 }  // namespace hexsheet::detail

@@ -43,23 +43,10 @@ GapCells find_gap_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& in
 }
 
 GapOpening open_gaps(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, const GapCells& gaps, long max_handles) {
-    GapOpening out;
-    std::vector<std::vector<Cell>> groups = detail::node_connected_groups(mesh, gaps.in_gap);
-    out.groups = groups.size();
-    std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
-    detail::SetTopology now = detail::set_topology(mesh, in_set);
-    for (const std::vector<Cell>& group : groups) {
-        for (Cell c : group) in_set[static_cast<std::size_t>(c.idx())] = 0;
-        const detail::SetTopology next = detail::set_topology(mesh, in_set);
-        if (next.parts <= now.parts && next.handles() <= std::max(now.handles(), max_handles)) {
-            now = next;
-            ++out.opened_groups;
-            out.hexes += group.size();
-        } else {
-            for (Cell c : group) in_set[static_cast<std::size_t>(c.idx())] = 1;
-        }
-    }
-    return out;
+    const detail::GroupMoves moves = detail::move_groups(mesh, in_set, gaps.in_gap, 0, [&](const detail::SetTopology& now, const detail::SetTopology& next) {
+        return next.parts <= now.parts && next.handles() <= std::max(now.handles(), max_handles);
+    });
+    return GapOpening{moves.groups, moves.moved, moves.hexes};
 }
 
 }  // namespace hexsheet

@@ -29,30 +29,17 @@ WallCells find_wall_cells(const HexMesh& mesh, const std::vector<std::uint8_t>& 
 }
 
 WallFilling fill_walls(const HexMesh& mesh, std::vector<std::uint8_t>& in_set, WallCells& walls, long max_handles) {
-    WallFilling out;
     // Only hexes outside the set are moved (a flag on one inside means nothing to do).
     for (Cell c : mesh.cells())
         if (in_set[static_cast<std::size_t>(c.idx())]) walls.in_wall[static_cast<std::size_t>(c.idx())] = 0;
-    std::vector<std::vector<Cell>> groups = detail::node_connected_groups(mesh, walls.in_wall);
-    out.groups = groups.size();
-    std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
-    detail::SetTopology now = detail::set_topology(mesh, in_set);
-    for (const std::vector<Cell>& group : groups) {
-        for (Cell c : group) in_set[static_cast<std::size_t>(c.idx())] = 1;
-        const detail::SetTopology next = detail::set_topology(mesh, in_set);
-        if (next.handles() <= std::max(now.handles(), max_handles)) {
-            now = next;
-            ++out.filled_groups;
-            out.hexes += group.size();
-        } else {
-            for (Cell c : group) {
-                in_set[static_cast<std::size_t>(c.idx())] = 0;
-                walls.in_wall[static_cast<std::size_t>(c.idx())] = 0;
-            }
-        }
-    }
-    walls.count = out.hexes;
-    return out;
+    const detail::GroupMoves moves = detail::move_groups(mesh, in_set, walls.in_wall, 1, [&](const detail::SetTopology& now, const detail::SetTopology& next) {
+        return next.handles() <= std::max(now.handles(), max_handles);
+    });
+    // The flags of the groups left outside are cleared.
+    for (Cell c : mesh.cells())
+        if (!in_set[static_cast<std::size_t>(c.idx())]) walls.in_wall[static_cast<std::size_t>(c.idx())] = 0;
+    walls.count = moves.hexes;
+    return WallFilling{moves.groups, moves.moved, moves.hexes};
 }
 
 }  // namespace hexsheet
