@@ -51,6 +51,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"inside_hexes", r.inside_hexes},
         {"gap_hexes", r.gap_hexes},
         {"wall_hexes", r.wall_hexes},
+        {"walls_against_topology", r.walls_against_topology},
         {"staircase", {{"bumps_removed", r.bumps_removed}, {"dents_filled", r.dents_filled}}},
         {"repair", {{"added", r.repair_added}, {"removed", r.repair_removed}}},
         {"hexes", r.hexes},
@@ -253,8 +254,9 @@ void register_mesh(CLI::App& app) {
     command->add_option("--fill-walls", options->fill_walls,
                         "Move inside the hexes that the middle of a wall or rod of the solid at most this many cells thick passes through, "
                         "so a wall thinner than the cells gets no holes; groups of them that would add a handle stay out, and the rest are kept only if "
-                        "the repaired solid's boundary is no farther from the surface's genus and parts than without them (0: none; not with "
-                        "the paper's --group modes)")
+                        "the repaired solid's boundary is no farther from the surface's genus and parts than without them, or if the solid "
+                        "without them misses more of the surface by more than --retry-missed cells; then the model is meshed without them "
+                        "too and the mesh with them kept only if it is a fifth or more closer (0: none; not with the paper's --group modes)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_flag("--own-size", options->own_size,

@@ -1,6 +1,7 @@
 // surface_to_hex: the pipeline, run a second time on a grid refined where the first run's
 // uniform grid missed parts of the surface (a tail thinner than a cell) or left hexes inverted (a
-// wall about a cell thick), and a third time where that refined mesh is poor, keeping the best mesh.
+// wall about a cell thick), and a third time where that refined mesh is poor, keeping the best mesh;
+// and once more without the wall hexes where they were kept against the topology rule.
 #include <algorithm>
 #include <chrono>
 #include <string>
@@ -33,6 +34,11 @@ std::vector<Vec3> centres_of_hexes_below(const HexMesh& mesh, double at_most) {
         }
     return centres;
 }
+
+std::string summary(const SurfaceToHexReport& r) {
+    return std::to_string(r.quality.inverted) + " inverted, min scaled Jacobian " + std::to_string(r.quality.min_scaled_jacobian) + ", Hausdorff " +
+           std::to_string(100.0 * r.fidelity.hausdorff_relative()) + " % of the diagonal";
+}
 }  // namespace
 
 bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable) {
@@ -44,7 +50,10 @@ bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHe
            refined.fidelity.hausdorff <= 1.05 * uniform.fidelity.hausdorff;
 }
 
-Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {
+namespace {
+// surface_to_hex without the second try of the wall fill; the refined runs fill walls as
+// `refined_fill_walls` says.
+Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const SurfaceToHexOptions& options, double refined_fill_walls) {
     const bool uniform = !options.background && options.keep == KeepSides::inside && options.refine_thin <= 0.0 && options.refine_missed <= 0.0 &&
                          options.refine_at.empty();
     SurfaceToHexOptions first_options = options;
@@ -69,13 +78,10 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     again.refine_missed = options.retry_missed;
     again.refine_at = std::move(refine_at);
     again.retry_missed = 0.0;
+    again.fill_walls = refined_fill_walls;
     // One time limit for the optimisation of all the runs: each gets what the ones before left.
     const double limit = options.optimizer.time_limit_seconds;
     double spent = first->report.optimizer ? first->report.optimizer->total_seconds : 0.0;
-    auto summary = [](const SurfaceToHexReport& r) {
-        return std::to_string(r.quality.inverted) + " inverted, min scaled Jacobian " + std::to_string(r.quality.min_scaled_jacobian) +
-               ", Hausdorff " + std::to_string(100.0 * r.fidelity.hausdorff_relative()) + " % of the diagonal";
-    };
     SurfaceToHexResult kept = std::move(*first);
     const std::string uniform_summary = summary(kept.report);
     const bool uniform_acceptable = kept.report.quality.inverted == 0 && kept.report.quality.min_scaled_jacobian >= acceptable_minimum;
@@ -140,6 +146,59 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
         kept.report.stages.push_back(std::move(stage));
     }
     if (options.progress) options.progress("retry: the " + kept_name + " grid's mesh is kept");
+    return kept;
+}
+}  // namespace
+
+Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {
+    auto walled = mesh_with_retry(surface, options, options.fill_walls);
+    if (!walled || !walled->report.walls_against_topology) return walled;
+    // The wall hexes were kept for the parts they hold, though the solid's topology is farther
+    // from the surface's with them: which error weighs more shows only after the optimisation
+    // (boeing's ribs at 30k: 2.81 % with them, 4.61 % without; man: 1.74 % with, 1.64 % without).
+    if (options.progress) options.progress("walls: kept against the topology: meshing again without them, to keep the better mesh");
+    SurfaceToHexOptions plain = options;
+    plain.fill_walls = 0.0;
+    const double limit = options.optimizer.time_limit_seconds;
+    const double spent = walled->report.optimizer ? walled->report.optimizer->total_seconds : 0.0;
+    if (limit > 0.0 && limit - spent <= 0.0) {
+        walled->report.notes.push_back("the optimiser's time limit was spent, so the model was not meshed without the wall hexes");
+        return walled;
+    }
+    if (limit > 0.0) plain.optimizer.time_limit_seconds = limit - spent;
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+    const detail::StageClock run_clock("run without walls");
+    // As the run would have gone with the walls left out: the refined runs, on grids of their
+    // own, fill walls by their own rule.
+    auto other = mesh_with_retry(surface, plain, options.fill_walls);
+    if (!other) {
+        walled->report.notes.push_back("meshing without the wall hexes failed (" + other.error().message + "): the mesh with them is kept");
+        walled->report.stages.push_back(run_clock.finish("failed"));
+        return walled;
+    }
+    // The mesh with the wall hexes has handles the mesh without them has not, a known defect: it is
+    // kept only with fewer hexes inverted, or no worse by missed_retry_is_better and a fifth or
+    // more closer to the surface (boeing at 30k: 2.81 % against 4.61 %; elk: 1.32 against 1.54 %,
+    // its minimum 0.236 against 0.375, is not).
+    const HexQualityMeasures& qw = walled->report.quality;
+    const HexQualityMeasures& qo = other->report.quality;
+    const bool closer = walled->report.fidelity.hausdorff <= 0.8 * other->report.fidelity.hausdorff;
+    const bool without = !(qw.inverted < qo.inverted ||
+                           (qw.inverted == qo.inverted && closer && !missed_retry_is_better(walled->report, other->report, acceptable_minimum)));
+    const std::string note = "with the wall hexes " + summary(walled->report) + ", without them " + summary(other->report) + ": the mesh " +
+                             (without ? "without" : "with") + " them is kept";
+    SurfaceToHexResult kept = without ? std::move(*other) : std::move(*walled);
+    const SurfaceToHexResult& loser = without ? *walled : *other;
+    StageReport stage = run_clock.finish(std::string("the mesh ") + (without ? "with" : "without") + " the wall hexes, not kept");
+    stage.seconds = loser.report.total_seconds;
+    stage.peak_rss_bytes = std::max(stage.peak_rss_bytes, loser.report.peak_rss_bytes);
+    kept.report.total_seconds += stage.seconds;
+    kept.report.peak_rss_bytes = std::max(kept.report.peak_rss_bytes, stage.peak_rss_bytes);
+    kept.report.stages.push_back(std::move(stage));
+    kept.report.notes.push_back(note);
+    if (options.progress) options.progress("walls: " + note);
     return kept;
 }
 

@@ -358,8 +358,20 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     detail::StageClock clock_grid("grid");
     HexMesh& mesh = result.mesh;
     std::vector<std::int32_t> transition_of;  // per hex of a refined grid: its transition cell, or -1
-    // A uniform grid's shape (no cells), where the parts its solid misses are sought (retry_missed).
-    std::optional<BackgroundGrid> seek_missed;
+    // The grid's shape (no cells; a refined grid's base), where the parts its solid misses are
+    // sought: for the retry (retry_missed, on a uniform grid) and for the walls' keep rule.
+    std::optional<BackgroundGrid> grid_shape;
+    bool seek_missed = false;
+    auto keep_shape = [&](const BackgroundGrid& grid) {
+        if (options.keep != KeepSides::inside) return;
+        grid_shape.emplace();
+        grid_shape->nx = grid.nx;
+        grid_shape->ny = grid.ny;
+        grid_shape->nz = grid.nz;
+        grid_shape->size = grid.size;
+        grid_shape->lo = grid.lo;
+        grid_shape->hi = grid.hi;
+    };
     const bool refine = options.refine_thin > 0.0 || options.refine_missed > 0.0 || !options.refine_at.empty();
     if (refine && (options.background || options.keep == KeepSides::both))
         report.notes.push_back("the grid is not refined around thin parts (refine_thin, refine_missed, refine_at) with a given background or both sides kept");
@@ -386,6 +398,7 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                                                options.threads, say, banded ? &band : nullptr);
             if (!adaptive) return adaptive.error();
             report.size = adaptive->grid.size;
+            keep_shape(adaptive->grid);
             if (adaptive->thin.dropped_boxes > 0)
                 report.notes.push_back(count_text(adaptive->thin.dropped_boxes) + " of the " +
                                        count_text(adaptive->thin.dropped_boxes + adaptive->thin.boxes) +
@@ -406,15 +419,8 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
             if (!grid) return grid.error();
             report.size = grid->size;
             mesh = std::move(grid->mesh);
-            if (options.retry_missed > 0.0 && options.keep == KeepSides::inside) {
-                seek_missed.emplace();
-                seek_missed->nx = grid->nx;
-                seek_missed->ny = grid->ny;
-                seek_missed->nz = grid->nz;
-                seek_missed->size = grid->size;
-                seek_missed->lo = grid->lo;
-                seek_missed->hi = grid->hi;
-            }
+            keep_shape(*grid);
+            seek_missed = grid_shape && options.retry_missed > 0.0;
             const std::size_t box_cells = static_cast<std::size_t>(grid->nx) * static_cast<std::size_t>(grid->ny) * static_cast<std::size_t>(grid->nz);
             say("grid: " + std::to_string(grid->nx) + " x " + std::to_string(grid->ny) + " x " + std::to_string(grid->nz) + " cubes of size " +
                 std::to_string(grid->size) + (banded ? ", " + count_text(mesh.cell_count()) + " of the " + count_text(box_cells) + " in or near the surface built" : ""));
@@ -515,7 +521,34 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
         auto off = [&](const detail::SettledSolid& t) {
             return std::abs(t.genus - surface_handles) + (known ? std::abs(static_cast<long>(t.components) - components) : 0);
         };
-        if (plain.repair.manifold() && (!settled.repair.manifold() || off(plain) < off(settled))) {
+        bool leave_out = plain.repair.manifold() && (!settled.repair.manifold() || off(plain) < off(settled));
+        // Unless the solid without them misses more of the surface than the solid with them, by
+        // more than retry_missed cells (its default on a refined grid, whose run makes no retry):
+        // a part lost whole (the ribs of a ribbed plate, boeing at 30k) is a larger error than a
+        // handle through it.
+        const double lost_reach = options.retry_missed > 0.0 ? options.retry_missed : SurfaceToHexOptions{}.retry_missed;
+        if (leave_out && settled.repair.manifold() && grid_shape) {
+            auto missed_by = [&](const std::vector<std::uint8_t>& set) {
+                std::vector<Vec3> held;
+                for (Cell c : mesh.cells())
+                    if (set[static_cast<std::size_t>(c.idx())]) held.push_back(mesh.cell_centre(c));
+                return missed_parts_of_solid(*grid_shape, *surface, held, lost_reach * grid_shape->size, options.threads).triangles;
+            };
+            const std::size_t with = missed_by(inside), without = missed_by(without_walls);
+            if (with < without) {
+                leave_out = false;
+                report.walls_against_topology = true;
+                report.notes.push_back("the " + count_text(report.wall_hexes) + " hexes moved inside to hold walls thinner than the cells were kept though the solid's boundary has genus " +
+                                       std::to_string(settled.genus) + " in " + count_text(settled.components) + " part(s) with them and " +
+                                       std::to_string(plain.genus) + " in " + count_text(plain.components) + " without" +
+                                       (known ? " (the surface's " + std::to_string(surface_handles) + " in " + count_text(report.diagnosis.components) + ")" : "") +
+                                       ": without them " + count_text(without) + " triangles lie more than " + std::to_string(lost_reach) +
+                                       " cells from every hex of the solid, with them " + count_text(with));
+                say("walls: kept (without them " + count_text(without) + " triangles are missed, with them " + count_text(with) + "; genus " +
+                    std::to_string(settled.genus) + " with them, " + std::to_string(plain.genus) + " without)");
+            }
+        }
+        if (leave_out) {
             const std::string with = settled.repair.manifold() ? "the solid's boundary had genus " + std::to_string(settled.genus) + " in " +
                                                                       count_text(settled.components) + " part(s)"
                                                                 : "the interface could not be made manifold";
@@ -552,7 +585,7 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
         std::vector<Vec3> held;
         for (Cell c : mesh.cells())
             if (inside[static_cast<std::size_t>(c.idx())]) held.push_back(mesh.cell_centre(c));
-        MissedParts missed = missed_parts_of_solid(*seek_missed, *surface, held, options.retry_missed * seek_missed->size, options.threads);
+        MissedParts missed = missed_parts_of_solid(*grid_shape, *surface, held, options.retry_missed * grid_shape->size, options.threads);
         report.missed_triangles = missed.triangles;
         if (missed_points) *missed_points = std::move(missed.points);
     }

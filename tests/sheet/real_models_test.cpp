@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "hexsheet/hex/check.h"
 #include "hexsheet/hex/quality_hex.h"
@@ -121,9 +124,11 @@ TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
 
 // bunny00.off at 6,000 hexes: the wall fill finds thin walls in the ears, but with their hexes the
 // settled solid's boundary has genus 2 (the repair threads the ear's layer) where the surface and
-// the solid without them have 0. They are left out, and the mesh is the one without the fill. The
-// choice is made before the optimisation, which is not run here.
-TEST(RealModelWalls, BunnysEarsAreLeftAsTheCentreRuleHoldsThemWhereTheirWallsWouldAddHandles) {
+// the solid without them have 0. The solid without them misses the ears' tips by more than 1.25
+// cells, so they are kept for that, and the model is meshed without them too; the mesh without
+// them is kept (not optimised here, the placed mesh with them has more hexes inverted), and it is
+// the mesh the run without the fill gives.
+TEST(RealModelWalls, BunnysEarsAreMeshedWithoutTheWallsThatWouldThreadThem) {
     const auto path = model("bunny00.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
     auto surface = TriangleSurface::read(path.string());
@@ -142,13 +147,66 @@ TEST(RealModelWalls, BunnysEarsAreLeftAsTheCentreRuleHoldsThemWhereTheirWallsWou
     const SurfaceToHexReport& r = result->report;
     EXPECT_EQ(r.wall_hexes, 0u);
     bool noted = false;
-    for (const std::string& n : r.notes) noted = noted || n.find("were left out") != std::string::npos;
+    for (const std::string& n : r.notes) noted = noted || n.find("the mesh without them is kept") != std::string::npos;
     EXPECT_TRUE(noted) << "the walls were kept, or left out without a note";
+    EXPECT_FALSE(r.walls_against_topology);
     EXPECT_EQ(r.boundary_genus, 0);
     ASSERT_EQ(result->mesh.cell_count(), without->mesh.cell_count());
     EXPECT_EQ(result->mesh.vertex_count(), without->mesh.vertex_count());
     EXPECT_NEAR(r.quality.min_scaled_jacobian, without->report.quality.min_scaled_jacobian, 1e-12);
     EXPECT_NEAR(r.fidelity.hausdorff, without->report.fidelity.hausdorff, 1e-12);
+}
+
+// boeing.off (a plate of genus 10 with ribs a cell thick) at 6,000 hexes, without optimising: the
+// wall hexes hold the ribs, but the settled solid's boundary has more handles with them than
+// without, and without them the solid misses hundreds of triangles by more than 1.25 cells. The
+// walls are kept for that, the model is meshed without them too, and the better mesh of the two
+// is kept: the one the run without the wall fill gives, or the one with the wall hexes if it has
+// no more hexes inverted and is a fifth or more closer to the surface.
+TEST(RealModelWalls, BoeingIsMeshedWithAndWithoutTheWallsThatHoldItsRibsAgainstTheTopology) {
+    const auto path = model("boeing.off");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = 6000;
+    options.threads = 1;
+    options.optimize = false;
+    options.retry_missed = 0.0;  // no refined retry: the run without the walls is this one
+    options.fill_walls = 0.0;
+    auto without = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(without)) << without.error().message;
+    options.fill_walls = SurfaceToHexOptions{}.fill_walls;
+    std::vector<std::string> progress;
+    options.progress = [&](std::string_view line) { progress.emplace_back(line); };
+    auto result = surface_to_hex(*surface, options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    const SurfaceToHexReport& r = result->report;
+    bool kept_for_the_parts = false;
+    for (const std::string& line : progress) kept_for_the_parts = kept_for_the_parts || line.find("walls: kept (without them") != std::string::npos;
+    EXPECT_TRUE(kept_for_the_parts) << "the case needs walls kept for the parts they hold against the topology";
+    std::size_t runs_without = 0;
+    for (const StageReport& s : r.stages) runs_without += s.name == "run without walls";
+    EXPECT_EQ(runs_without, 1u);
+    ASSERT_FALSE(r.notes.empty());
+    const std::string& note = r.notes.back();
+    const bool kept_without = note.find("the mesh without them is kept") != std::string::npos;
+    EXPECT_TRUE(kept_without || note.find("the mesh with them is kept") != std::string::npos) << note;
+    CheckOptions topology_only;  // not optimised: the placed mesh is tangled by design
+    topology_only.geometry = false;
+    EXPECT_TRUE(check(result->mesh, topology_only).ok());
+    if (kept_without) {
+        // The mesh of the run without the wall fill.
+        EXPECT_FALSE(r.walls_against_topology);
+        EXPECT_EQ(r.wall_hexes, 0u);
+        EXPECT_EQ(result->mesh.cell_count(), without->mesh.cell_count());
+        EXPECT_NEAR(r.fidelity.hausdorff, without->report.fidelity.hausdorff, 1e-12);
+    } else {
+        EXPECT_TRUE(r.walls_against_topology);
+        EXPECT_GT(r.wall_hexes, 0u);
+        EXPECT_LE(r.quality.inverted, without->report.quality.inverted) << note;
+        EXPECT_LE(r.fidelity.hausdorff, 0.8 * without->report.fidelity.hausdorff) << note;
+    }
 }
 
 // An open model: the mannequin's one hole is a third of its diagonal across. Before the nodes over

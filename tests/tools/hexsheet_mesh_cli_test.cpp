@@ -198,6 +198,7 @@ TEST(HexsheetMeshCli, RefineMissedBringsTheMeshToWhatTheGridMisses) {
     const auto w = nlohmann::json::parse(walled.out, nullptr, false);
     ASSERT_FALSE(w.is_discarded()) << walled.out;
     EXPECT_GT(w.value("wall_hexes", -1), 0);
+    EXPECT_FALSE(w.value("walls_against_topology", true));  // they hold the axis and add no handle
     EXPECT_EQ(uniform.value("wall_hexes", -1), 0);
     EXPECT_LT(w.value("surface_to_mesh", 1.0), 0.5 * uniform.value("surface_to_mesh", 0.0));
     for (const char* bad : {" --refine-missed -1", " --retry-missed -1", " --fill-walls -1"})

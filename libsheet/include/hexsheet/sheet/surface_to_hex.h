@@ -108,7 +108,14 @@ struct SurfaceToHexOptions {
     /// solid, once settled (staircase, manifold repair, islands, pockets), has a boundary no
     /// farther from the surface's genus and parts than without them (genus only, against 0, where
     /// the surface's is not known; a note says when they are left out): around a thin part the
-    /// repair can bore a handle through them. Only with GroupRule::winding or fraction. 0: none.
+    /// repair can bore a handle through them. On a grid built (not given), where the solid without
+    /// them misses more of the surface by more than retry_missed cells (1.25 where that is 0),
+    /// they are kept anyway (parts lost whole: a ribbed plate's ribs; walls_against_topology),
+    /// and surface_to_hex meshes the model without them too: which error weighs more shows only
+    /// after the optimisation. The mesh with them, whose handles are a defect of their own, is
+    /// kept only if it has no more hexes inverted, is no worse by missed_retry_is_better and is a
+    /// fifth or more closer to the surface; a note gives both. Only with GroupRule::winding or
+    /// fraction. 0: none.
     double fill_walls = 1.5;
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
@@ -208,6 +215,9 @@ struct SurfaceToHexReport {
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t gap_hexes = 0;       ///< hexes moved outside to open thin gaps and tunnels (open_gaps)
     std::size_t wall_hexes = 0;      ///< hexes moved inside to hold walls thinner than the cells (fill_walls); 0 where they were left out (a note says why)
+    /// The wall hexes were kept though the settled solid's topology is farther from the surface's
+    /// with them than without (they hold parts the solid would lose); see fill_walls.
+    bool walls_against_topology = false;
     std::size_t bumps_removed = 0, dents_filled = 0;  ///< by the staircase smoothing, before the repair
     std::size_t repair_added = 0, repair_removed = 0;
     std::size_t pinned_nodes = 0;    ///< nodes pinned onto uncovered parts of the surface
