@@ -255,8 +255,9 @@ void register_mesh(CLI::App& app) {
                         "Move inside the hexes that the middle of a wall or rod of the solid at most this many cells thick passes through, "
                         "so a wall thinner than the cells gets no holes; groups of them that would add a handle stay out, and the rest are kept only if "
                         "the repaired solid's boundary is no farther from the surface's genus and parts than without them, or if the solid "
-                        "without them misses more of the surface by more than --retry-missed cells; then the model is meshed without them "
-                        "too and the mesh with them kept only if it is a fifth or more closer (0: none; not with the paper's --group modes)")
+                        "without them misses more of the surface by more than --retry-missed cells (1.25 where that is 0); then the model is "
+                        "meshed again with them left out, and the mesh with them kept only if it leaves fewer hexes inverted, or as many and "
+                        "is a fifth or more closer without a lower minimum (0: none; not with the paper's --group modes)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_flag("--own-size", options->own_size,

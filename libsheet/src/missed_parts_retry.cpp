@@ -52,14 +52,16 @@ bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHe
 
 namespace {
 // surface_to_hex without the second try of the wall fill; the refined runs fill walls as
-// `refined_fill_walls` says.
-Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const SurfaceToHexOptions& options, double refined_fill_walls) {
+// `refined_fill_walls` says. `optimizer_seconds` gets the optimiser's time in all the runs.
+Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const SurfaceToHexOptions& options, double refined_fill_walls,
+                                           double& optimizer_seconds) {
     const bool uniform = !options.background && options.keep == KeepSides::inside && options.refine_thin <= 0.0 && options.refine_missed <= 0.0 &&
                          options.refine_at.empty();
     SurfaceToHexOptions first_options = options;
     if (!uniform) first_options.retry_missed = 0.0;
     std::vector<Vec3> refine_at;  // the cells to refine around for the parts the first solid misses
     auto first = detail::surface_to_hex_once(surface, first_options, &refine_at);
+    optimizer_seconds = first && first->report.optimizer ? first->report.optimizer->total_seconds : 0.0;
     if (!first || !uniform || options.retry_missed <= 0.0) return first;
     // Where else the uniform grid failed: the hexes its optimised mesh left inverted, by their
     // centres (a mesh not optimised is tangled by design).
@@ -146,21 +148,27 @@ Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const
         kept.report.stages.push_back(std::move(stage));
     }
     if (options.progress) options.progress("retry: the " + kept_name + " grid's mesh is kept");
+    optimizer_seconds = spent;
     return kept;
 }
 }  // namespace
 
+bool walls_mesh_is_better(const SurfaceToHexReport& with, const SurfaceToHexReport& without, double acceptable) {
+    if (with.quality.inverted != without.quality.inverted) return with.quality.inverted < without.quality.inverted;
+    return with.fidelity.hausdorff <= 0.8 * without.fidelity.hausdorff && missed_retry_is_better(without, with, acceptable);
+}
+
 Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const SurfaceToHexOptions& options) {
-    auto walled = mesh_with_retry(surface, options, options.fill_walls);
+    double spent = 0.0;  // the optimiser's seconds, for its one time limit
+    auto walled = mesh_with_retry(surface, options, options.fill_walls, spent);
     if (!walled || !walled->report.walls_against_topology) return walled;
     // The wall hexes were kept for the parts they hold, though the solid's topology is farther
     // from the surface's with them: which error weighs more shows only after the optimisation
     // (boeing's ribs at 30k: 2.81 % with them, 4.61 % without; man: 1.74 % with, 1.64 % without).
-    if (options.progress) options.progress("walls: kept against the topology: meshing again without them, to keep the better mesh");
+    if (options.progress) options.progress("walls: kept against the topology: meshing again with them left out, to keep the better mesh");
     SurfaceToHexOptions plain = options;
     plain.fill_walls = 0.0;
     const double limit = options.optimizer.time_limit_seconds;
-    const double spent = walled->report.optimizer ? walled->report.optimizer->total_seconds : 0.0;
     if (limit > 0.0 && limit - spent <= 0.0) {
         walled->report.notes.push_back("the optimiser's time limit was spent, so the model was not meshed without the wall hexes");
         return walled;
@@ -172,26 +180,23 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
     const detail::StageClock run_clock("run without walls");
     // As the run would have gone with the walls left out: the refined runs, on grids of their
     // own, fill walls by their own rule.
-    auto other = mesh_with_retry(surface, plain, options.fill_walls);
+    double other_spent = 0.0;
+    auto other = mesh_with_retry(surface, plain, options.fill_walls, other_spent);
     if (!other) {
-        walled->report.notes.push_back("meshing without the wall hexes failed (" + other.error().message + "): the mesh with them is kept");
-        walled->report.stages.push_back(run_clock.finish("failed"));
+        walled->report.notes.push_back("meshing with the wall hexes left out failed (" + other.error().message + "): the mesh with them is kept");
+        StageReport stage = run_clock.finish("failed");
+        walled->report.total_seconds += stage.seconds;
+        walled->report.peak_rss_bytes = std::max(walled->report.peak_rss_bytes, stage.peak_rss_bytes);
+        walled->report.stages.push_back(std::move(stage));
         return walled;
     }
-    // The mesh with the wall hexes has handles the mesh without them has not, a known defect: it is
-    // kept only with fewer hexes inverted, or no worse by missed_retry_is_better and a fifth or
-    // more closer to the surface (boeing at 30k: 2.81 % against 4.61 %; elk: 1.32 against 1.54 %,
-    // its minimum 0.236 against 0.375, is not).
-    const HexQualityMeasures& qw = walled->report.quality;
-    const HexQualityMeasures& qo = other->report.quality;
-    const bool closer = walled->report.fidelity.hausdorff <= 0.8 * other->report.fidelity.hausdorff;
-    const bool without = !(qw.inverted < qo.inverted ||
-                           (qw.inverted == qo.inverted && closer && !missed_retry_is_better(walled->report, other->report, acceptable_minimum)));
-    const std::string note = "with the wall hexes " + summary(walled->report) + ", without them " + summary(other->report) + ": the mesh " +
-                             (without ? "without" : "with") + " them is kept";
+    const bool without = !walls_mesh_is_better(walled->report, other->report, acceptable_minimum);
+    const std::string note = "with the wall hexes kept against the topology, " + summary(walled->report) +
+                             "; with them left out on the uniform grid (a refined retry fills walls by its own rule), " + summary(other->report) +
+                             (without ? ": the mesh with them left out is kept" : ": the mesh with them is kept");
     SurfaceToHexResult kept = without ? std::move(*other) : std::move(*walled);
     const SurfaceToHexResult& loser = without ? *walled : *other;
-    StageReport stage = run_clock.finish(std::string("the mesh ") + (without ? "with" : "without") + " the wall hexes, not kept");
+    StageReport stage = run_clock.finish(std::string("the mesh ") + (without ? "with the wall hexes" : "with them left out") + ", not kept");
     stage.seconds = loser.report.total_seconds;
     stage.peak_rss_bytes = std::max(stage.peak_rss_bytes, loser.report.peak_rss_bytes);
     kept.report.total_seconds += stage.seconds;

@@ -147,7 +147,7 @@ TEST(RealModelWalls, BunnysEarsAreMeshedWithoutTheWallsThatWouldThreadThem) {
     const SurfaceToHexReport& r = result->report;
     EXPECT_EQ(r.wall_hexes, 0u);
     bool noted = false;
-    for (const std::string& n : r.notes) noted = noted || n.find("the mesh without them is kept") != std::string::npos;
+    for (const std::string& n : r.notes) noted = noted || n.find("the mesh with them left out is kept") != std::string::npos;
     EXPECT_TRUE(noted) << "the walls were kept, or left out without a note";
     EXPECT_FALSE(r.walls_against_topology);
     EXPECT_EQ(r.boundary_genus, 0);
@@ -161,8 +161,8 @@ TEST(RealModelWalls, BunnysEarsAreMeshedWithoutTheWallsThatWouldThreadThem) {
 // wall hexes hold the ribs, but the settled solid's boundary has more handles with them than
 // without, and without them the solid misses hundreds of triangles by more than 1.25 cells. The
 // walls are kept for that, the model is meshed without them too, and the better mesh of the two
-// is kept: the one the run without the wall fill gives, or the one with the wall hexes if it has
-// no more hexes inverted and is a fifth or more closer to the surface.
+// is kept (walls_mesh_is_better): the one the run without the wall fill gives, or the one with
+// the wall hexes.
 TEST(RealModelWalls, BoeingIsMeshedWithAndWithoutTheWallsThatHoldItsRibsAgainstTheTopology) {
     const auto path = model("boeing.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
@@ -190,7 +190,7 @@ TEST(RealModelWalls, BoeingIsMeshedWithAndWithoutTheWallsThatHoldItsRibsAgainstT
     EXPECT_EQ(runs_without, 1u);
     ASSERT_FALSE(r.notes.empty());
     const std::string& note = r.notes.back();
-    const bool kept_without = note.find("the mesh without them is kept") != std::string::npos;
+    const bool kept_without = note.find("the mesh with them left out is kept") != std::string::npos;
     EXPECT_TRUE(kept_without || note.find("the mesh with them is kept") != std::string::npos) << note;
     CheckOptions topology_only;  // not optimised: the placed mesh is tangled by design
     topology_only.geometry = false;
@@ -204,8 +204,7 @@ TEST(RealModelWalls, BoeingIsMeshedWithAndWithoutTheWallsThatHoldItsRibsAgainstT
     } else {
         EXPECT_TRUE(r.walls_against_topology);
         EXPECT_GT(r.wall_hexes, 0u);
-        EXPECT_LE(r.quality.inverted, without->report.quality.inverted) << note;
-        EXPECT_LE(r.fidelity.hausdorff, 0.8 * without->report.fidelity.hausdorff) << note;
+        EXPECT_TRUE(walls_mesh_is_better(r, without->report, 0.3)) << note;
     }
 }
 

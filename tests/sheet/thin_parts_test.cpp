@@ -646,5 +646,30 @@ TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQua
     EXPECT_FALSE(missed_retry_is_better(report(0, 0.2, 0.0142), report(0, 0.29, 0.0143), floor));
 }
 
+TEST(SurfaceToHex, TheMeshWithWallsKeptAgainstTheTopologyIsKeptOnlyForFewerInvertedOrAFifthCloser) {
+    auto report = [](std::size_t inverted, double min_sj, double hausdorff) {
+        SurfaceToHexReport r;
+        r.quality.inverted = inverted;
+        r.quality.min_scaled_jacobian = min_sj;
+        r.fidelity.hausdorff = hausdorff;
+        r.fidelity.diagonal = 1.0;
+        return r;
+    };
+    const double floor = 0.3;
+    // Fewer inverted wins whatever the rest; more loses.
+    EXPECT_TRUE(walls_mesh_is_better(report(0, 0.05, 0.05), report(2, -0.1, 0.01), floor));
+    EXPECT_FALSE(walls_mesh_is_better(report(1, 0.4, 0.001), report(0, 0.3, 0.05), floor));
+    // As many: a fifth or more closer, the minimum no lower than the other's or the floor
+    // (boeing at 30k, uniform grid: 0.234 / 2.81 % with them, 0.101 / 4.61 % without).
+    EXPECT_TRUE(walls_mesh_is_better(report(0, 0.234, 0.0281), report(0, 0.101, 0.0461), floor));
+    EXPECT_TRUE(walls_mesh_is_better(report(0, 0.31, 0.0080), report(0, 0.5, 0.0100), floor));  // exactly a fifth
+    // Closer, but by less than a fifth (elk at 30k: 1.32 against 1.54 %), or not at all.
+    EXPECT_FALSE(walls_mesh_is_better(report(0, 0.5, 0.0132), report(0, 0.375, 0.0154), floor));
+    EXPECT_FALSE(walls_mesh_is_better(report(0, 0.5, 0.02), report(0, 0.5, 0.02), floor));  // a tie keeps them out
+    // A fifth closer, but the minimum below both the other's and the floor (elk's 0.236 against 0.375).
+    EXPECT_FALSE(walls_mesh_is_better(report(0, 0.236, 0.0100), report(0, 0.375, 0.0154), floor));
+    EXPECT_TRUE(walls_mesh_is_better(report(0, 0.236, 0.0100), report(0, 0.2, 0.0154), floor));  // above the other's
+}
+
 }  // namespace
 }  // namespace hexsheet

@@ -112,10 +112,10 @@ struct SurfaceToHexOptions {
     /// them misses more of the surface by more than retry_missed cells (1.25 where that is 0),
     /// they are kept anyway (parts lost whole: a ribbed plate's ribs; walls_against_topology),
     /// and surface_to_hex meshes the model without them too: which error weighs more shows only
-    /// after the optimisation. The mesh with them, whose handles are a defect of their own, is
-    /// kept only if it has no more hexes inverted, is no worse by missed_retry_is_better and is a
-    /// fifth or more closer to the surface; a note gives both. Only with GroupRule::winding or
-    /// fraction. 0: none.
+    /// after the optimisation (the refined retries of that run fill walls by their own rule). The
+    /// mesh with them, whose handles are a defect of their own, is kept only as
+    /// walls_mesh_is_better says; a note gives both. Only with GroupRule::winding or fraction.
+    /// 0: none.
     double fill_walls = 1.5;
     /// Before optimising, pin a boundary node onto every part of the surface farther than half a
     /// cell from the mesh (tips, thin protrusions), held through the optimisation.
@@ -270,5 +270,14 @@ Result<SurfaceToHexResult> surface_to_hex(const TriangleSurface& surface, const 
 /// quality: at a tip that tapers to a point the refined cells are lost too and the mesh comes
 /// out worse.
 bool missed_retry_is_better(const SurfaceToHexReport& uniform, const SurfaceToHexReport& refined, double acceptable);
+
+/// Whether the mesh with wall hexes kept against the topology rule (`with`; see
+/// SurfaceToHexOptions::fill_walls) is kept over the mesh with them left out (`without`). Its
+/// handles are a defect of their own, so it must leave fewer hexes inverted, or as many and be
+/// better by missed_retry_is_better (closer, its minimum scaled Jacobian no lower than the smaller
+/// of the other's and `acceptable`) and a fifth or more closer to the surface (boeing at 30k on
+/// the uniform grid: 0.234 / 2.81 % with them, 0.101 / 4.61 % without; elk: 0.236 / 1.32 % with
+/// them is not kept over 0.375 / 1.54 %).
+bool walls_mesh_is_better(const SurfaceToHexReport& with, const SurfaceToHexReport& without, double acceptable);
 
 }  // namespace hexsheet
