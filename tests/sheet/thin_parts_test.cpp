@@ -615,15 +615,18 @@ TEST(SurfaceToHex, WhereTheUniformGridMissesPartsTheRefinedGridsMeshIsKeptWhenBe
     for (const StageReport& s : plain->report.stages) EXPECT_NE(s.name, "refined retry");
 }
 
+// A report with only what the keep rules read: inverted hexes, minimum scaled Jacobian, Hausdorff
+// distance (on a unit diagonal).
+SurfaceToHexReport report(std::size_t inverted, double min_sj, double hausdorff) {
+    SurfaceToHexReport r;
+    r.quality.inverted = inverted;
+    r.quality.min_scaled_jacobian = min_sj;
+    r.fidelity.hausdorff = hausdorff;
+    r.fidelity.diagonal = 1.0;
+    return r;
+}
+
 TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQuality) {
-    auto report = [](std::size_t inverted, double min_sj, double hausdorff) {
-        SurfaceToHexReport r;
-        r.quality.inverted = inverted;
-        r.quality.min_scaled_jacobian = min_sj;
-        r.fidelity.hausdorff = hausdorff;
-        r.fidelity.diagonal = 1.0;
-        return r;
-    };
     const double floor = 0.3;
     // Fewer inverted wins whatever the rest (rotor_small at 30k: 0 uniform, 163 refined).
     EXPECT_TRUE(missed_retry_is_better(report(3, -0.5, 0.01), report(0, 0.1, 0.05), floor));
@@ -647,14 +650,6 @@ TEST(SurfaceToHex, TheRefinedRetryIsKeptForFewerInvertedOrCloserWithoutLosingQua
 }
 
 TEST(SurfaceToHex, TheMeshWithWallsKeptAgainstTheTopologyIsKeptOnlyForFewerInvertedOrAFifthCloser) {
-    auto report = [](std::size_t inverted, double min_sj, double hausdorff) {
-        SurfaceToHexReport r;
-        r.quality.inverted = inverted;
-        r.quality.min_scaled_jacobian = min_sj;
-        r.fidelity.hausdorff = hausdorff;
-        r.fidelity.diagonal = 1.0;
-        return r;
-    };
     const double floor = 0.3;
     // Fewer inverted wins whatever the rest; more loses.
     EXPECT_TRUE(walls_mesh_is_better(report(0, 0.05, 0.05), report(2, -0.1, 0.01), floor));
