@@ -325,7 +325,8 @@ private:
         // sample's closest point is a corner or edge of the quads, the hint keeps the triangle
         // found first, whose normal decides the facing test, and the ties let go of tips (bull at
         // 30k: Hausdorff 1.18 -> 3.81 %; docs/benchmarks.md).
-        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface());  // once per run
+        // Once per run, the sharp edges sampled about a cell's edge apart.
+        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface(), objective.length_scale());
         objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads),
                                  constraints_.coverage_weight(), constraints_.coverage_tolerance(), constraints_.coverage_reach());
     }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 namespace hexsheet::opt_detail {
 namespace {
@@ -24,24 +25,70 @@ std::array<double, 3> barycentric(const Vec3& p, const Vec3& a, const Vec3& b, c
 
 }  // namespace
 
-SurfaceSamples surface_samples(const TriangleSurface& surface) {
+SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
     const auto sp = surface.points();
     const auto st = surface.triangles();
+    auto point = [&](std::int32_t k) { return sp[static_cast<std::size_t>(k)]; };
+
+    // The sharp edges longer than the spacing: two triangles whose normals bend by more than
+    // sharp_edge_degrees, sorted by their two vertices, each with its triangles.
+    struct Side {
+        std::array<std::int32_t, 2> vertices;
+        std::size_t triangle;
+    };
+    std::vector<Side> sides;
+    if (spacing > 0.0 && std::isfinite(spacing)) {
+        sides.reserve(3 * st.size());
+        for (std::size_t t = 0; t < st.size(); ++t)
+            for (int k = 0; k < 3; ++k) {
+                const std::int32_t a = st[t][static_cast<std::size_t>(k)], b = st[t][static_cast<std::size_t>((k + 1) % 3)];
+                if (length(point(b) - point(a)) > spacing) sides.push_back({{std::min(a, b), std::max(a, b)}, t});
+            }
+        std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+            return x.vertices != y.vertices ? x.vertices < y.vertices : x.triangle < y.triangle;
+        });
+    }
+    auto unit_normal = [&](std::size_t t) {
+        const Vec3 n = cross(point(st[t][1]) - point(st[t][0]), point(st[t][2]) - point(st[t][0]));
+        const double len = length(n);
+        return len > 0.0 ? n / len : Vec3{};
+    };
+    const double cos_sharp = std::cos(sharp_edge_degrees * std::numbers::pi / 180.0);
+    struct SharpEdge {
+        std::array<std::int32_t, 2> vertices;
+        std::array<std::size_t, 2> triangles;
+    };
+    std::vector<SharpEdge> sharp;
+    std::vector<std::int32_t> sharp_sides(st.size(), 0);
+    for (std::size_t i = 0; i + 1 < sides.size(); ++i) {
+        const Side& x = sides[i];
+        const Side& y = sides[i + 1];
+        if (x.vertices != y.vertices || (i + 2 < sides.size() && sides[i + 2].vertices == x.vertices)) continue;  // manifold edges only
+        if (i > 0 && sides[i - 1].vertices == x.vertices) continue;
+        const Vec3 nx = unit_normal(x.triangle), ny = unit_normal(y.triangle);
+        if (length(nx) == 0.0 || length(ny) == 0.0 || !(dot(nx, ny) < cos_sharp)) continue;
+        sharp.push_back({x.vertices, {x.triangle, y.triangle}});
+        ++sharp_sides[x.triangle];
+        ++sharp_sides[y.triangle];
+    }
+
     SurfaceSamples out;
     std::vector<Vec3> vertex_normal(sp.size());
     std::vector<double> vertex_area(sp.size(), 0.0);
     out.points.reserve(sp.size() + st.size());
-    for (const auto& t : st) {
-        const Vec3 n = cross(sp[t[1]] - sp[t[0]], sp[t[2]] - sp[t[0]]);  // twice the area
+    for (std::size_t t = 0; t < st.size(); ++t) {
+        const auto& tri = st[t];
+        const Vec3 n = cross(point(tri[1]) - point(tri[0]), point(tri[2]) - point(tri[0]));  // twice the area
         const double area = 0.5 * length(n);
         if (!(area > 0.0)) continue;
-        for (std::int32_t k : t) {
+        for (std::int32_t k : tri) {
             vertex_normal[static_cast<std::size_t>(k)] = vertex_normal[static_cast<std::size_t>(k)] + n;
             vertex_area[static_cast<std::size_t>(k)] += area / 6.0;
         }
-        out.points.push_back((sp[t[0]] + sp[t[1]] + sp[t[2]]) / 3.0);
+        // The centre keeps half the area less a sixth for each sharp edge sampled along.
+        out.points.push_back((point(tri[0]) + point(tri[1]) + point(tri[2])) / 3.0);
         out.normals.push_back(n / (2.0 * area));
-        out.areas.push_back(0.5 * area);
+        out.areas.push_back(area * (0.5 - static_cast<double>(sharp_sides[t]) / 6.0));
     }
     for (std::size_t i = 0; i < sp.size(); ++i) {
         const double len = length(vertex_normal[i]);
@@ -50,12 +97,29 @@ SurfaceSamples surface_samples(const TriangleSurface& surface) {
         out.normals.push_back(vertex_normal[i] / len);
         out.areas.push_back(vertex_area[i]);
     }
+    // Along a sharp edge, points a spacing apart or less facing out along its bisector (as a
+    // corner's vertex faces out along its triangles' mean), sharing a sixth of each triangle's area.
+    for (const SharpEdge& e : sharp) {
+        const Vec3 p0 = point(e.vertices[0]), p1 = point(e.vertices[1]);
+        const double parts = std::min(std::ceil(length(p1 - p0) / spacing), 1e4);
+        const Vec3 bisector = unit_normal(e.triangles[0]) + unit_normal(e.triangles[1]);
+        const double len = length(bisector);
+        if (!(len > 0.0)) continue;  // two triangles folded flat onto each other
+        double area = 0.0;
+        for (std::size_t t : e.triangles)
+            area += 0.5 * length(cross(point(st[t][1]) - point(st[t][0]), point(st[t][2]) - point(st[t][0]))) / 6.0;
+        for (double k = 1.0; k < parts; k += 1.0) {
+            out.points.push_back(p0 + (p1 - p0) * (k / parts));
+            out.normals.push_back(bisector / len);
+            out.areas.push_back(area / (parts - 1.0));
+        }
+    }
     return out;
 }
 
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads) {
     if (!constraints.surface()) return {};
-    return coverage_ties(mesh, constraints, surface_samples(*constraints.surface()), reach, threads);
+    return coverage_ties(mesh, constraints, surface_samples(*constraints.surface(), 0.0), reach, threads);
 }
 
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,

@@ -27,17 +27,26 @@ struct PlaneTie {
     bool outside = false;
 };
 
-/// The samples of a surface: its triangle centres (half the triangle's area each) and its
-/// vertices (a sixth of their triangles' areas; area-weighted normals), degenerate ones left out.
+/// An edge of the surface is sharp where its two triangles' normals bend by more than this (the
+/// default feature angle of ConstraintOptions).
+inline constexpr double sharp_edge_degrees = 35.0;
+
+/// The samples of a surface, degenerate triangles left out: its triangle centres, its vertices
+/// (area-weighted normals; a sixth of each of their triangles' areas), and, along each sharp edge
+/// longer than `spacing` (0: none), points at most `spacing` apart facing out along the edge's
+/// bisector, sharing a sixth of each of its two triangles' areas. A triangle's centre has the half
+/// of its area left: a sixth less for each of its sharp edges sampled. The areas add up to the
+/// surface's. Sampling the edges keeps a CAD model's flat faces from meeting the mesh only at
+/// their corners and centres (3torus at 30k: docs/benchmarks.md).
 struct SurfaceSamples {
     std::vector<Vec3> points, normals;
     std::vector<double> areas;
 };
-SurfaceSamples surface_samples(const TriangleSurface& surface);
+SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing);
 
-/// The ties of constraints.coverage_quads() at the mesh's current positions: every vertex of the
-/// surface (a third of its triangles' area, halved) and every triangle centre (half its area) is
-/// tied to its closest point on the quads, if that point lies within `reach` and on a triangle
+/// The ties of constraints.coverage_quads() at the mesh's current positions: every sample
+/// (surface_samples) is tied to its closest point on the quads, if that point lies within `reach`
+/// and on a triangle
 /// whose normal faces the sample's (a sample on one side of a thin part is not tied to the other
 /// side) and has no free vertex (one let off the surface to untangle is not pulled back to it)
 /// unless that vertex keeps covering (VertexConstraints::keep_covering). Such a vertex, if on a
@@ -46,7 +55,7 @@ SurfaceSamples surface_samples(const TriangleSurface& surface);
 /// Empty when there are no coverage quads.
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, const SurfaceSamples& samples, double reach,
                                     int threads);
-/// The same with the samples of constraints.surface() (empty without one).
+/// The same with the samples of constraints.surface() at spacing 0 (empty without one).
 std::vector<PlaneTie> coverage_ties(const HexMesh& mesh, const VertexConstraints& constraints, double reach, int threads);
 
 }  // namespace hexsheet::opt_detail

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -86,6 +87,70 @@ TEST(Tether, FreeRadiusLetsAVertexMoveThatFarForNothing) {
     EXPECT_THROW(c->tether_surface_vertices(mesh, 1.0, -0.1), std::invalid_argument);
     c->tether_surface_vertices(mesh, 1.0, 0.5);
     EXPECT_EQ(c->tether_free_radius(), 0.5);
+}
+
+// A roof: two faces of two triangles each meeting at the ridge x = 0, z = height, 4 long in y
+// (height 1: a right angle, the normals bending by 90 degrees).
+TriangleSurface roof(double height = 1.0) {
+    std::vector<Vec3> p{{-1, 0, 0}, {0, 0, height}, {1, 0, 0}, {-1, 4, 0}, {0, 4, height}, {1, 4, 0}};
+    std::vector<std::array<std::int32_t, 3>> t{{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}};
+    auto s = TriangleSurface::from_triangles(std::move(p), std::move(t));
+    EXPECT_TRUE(static_cast<bool>(s));
+    return std::move(*s);
+}
+
+double total_area(const opt_detail::SurfaceSamples& s) {
+    double area = 0.0;
+    for (double a : s.areas) area += a;
+    return area;
+}
+
+TEST(SurfaceSamples, WithoutASharpEdgeLongerThanTheSpacingTheyAreTheTriangleCentresAndVertices) {
+    const TriangleSurface flat = plate(2.5);
+    for (double spacing : {0.0, 0.1, 100.0}) {
+        const auto s = opt_detail::surface_samples(flat, spacing);
+        ASSERT_EQ(s.points.size(), 6u);
+        EXPECT_NEAR(s.points[0].x, 4.0 / 3.0, 1e-12);  // the first triangle's centre, half its area
+        EXPECT_NEAR(s.points[0].y, 2.0 / 3.0, 1e-12);
+        EXPECT_NEAR(s.areas[0], 1.0, 1e-12);
+        EXPECT_NEAR(s.areas[2], 2.0 / 6.0 * 2.0, 1e-12);  // vertex (0, 0, 2.5): a sixth of both triangles
+        EXPECT_NEAR(s.areas[3], 2.0 / 6.0, 1e-12);        // vertex (2, 0, 2.5): one triangle
+        EXPECT_NEAR(total_area(s), 4.0, 1e-12);
+    }
+    // The ridge, 4 long, unsampled: no spacing, a spacing longer than it, or a bend of 2 atan(0.3)
+    // = 33 degrees, under the sharp edges' 35.
+    EXPECT_EQ(opt_detail::surface_samples(roof(), 0.0).points.size(), 10u);
+    EXPECT_EQ(opt_detail::surface_samples(roof(), 4.5).points.size(), 10u);
+    EXPECT_EQ(opt_detail::surface_samples(roof(0.3), 0.25).points.size(), 10u);
+    EXPECT_EQ(opt_detail::surface_samples(roof(0.33), 0.25).points.size(), 10u + 15u);  // 36.5 degrees
+}
+
+TEST(SurfaceSamples, ASharpEdgeIsSampledAtMostTheSpacingApartFacingOutAlongItsBisector) {
+    const TriangleSurface surface = roof();
+    const auto s = opt_detail::surface_samples(surface, 0.25);
+    ASSERT_EQ(s.points.size(), s.normals.size());
+    ASSERT_EQ(s.points.size(), s.areas.size());
+    EXPECT_NEAR(total_area(s), surface.area(), 1e-12);  // the shares still add up
+    const double triangle = surface.area() / 4.0;
+    // The two triangles on the ridge keep half their area less a sixth; the other two half.
+    EXPECT_NEAR(s.areas[0], triangle / 3.0, 1e-12);
+    EXPECT_NEAR(s.areas[1], triangle / 2.0, 1e-12);
+    EXPECT_NEAR(s.areas[2], triangle / 2.0, 1e-12);
+    EXPECT_NEAR(s.areas[3], triangle / 3.0, 1e-12);
+    std::vector<double> along;
+    for (std::size_t i = 10; i < s.points.size(); ++i) {
+        const Vec3& p = s.points[i];
+        EXPECT_NEAR(p.x, 0.0, 1e-12);
+        EXPECT_NEAR(p.z, 1.0, 1e-12);
+        EXPECT_NEAR(s.normals[i].z, 1.0, 1e-12);  // the bisector of (-1, 0, 1) and (1, 0, 1)
+        EXPECT_NEAR(s.areas[i], 2.0 * triangle / 6.0 / 15.0, 1e-12);
+        along.push_back(p.y);
+    }
+    ASSERT_EQ(along.size(), 15u);  // 4 long in 16 parts of 0.25
+    std::sort(along.begin(), along.end());
+    double gap = std::max(along.front(), 4.0 - along.back());
+    for (std::size_t i = 1; i < along.size(); ++i) gap = std::max(gap, along[i] - along[i - 1]);
+    EXPECT_LE(gap, 0.25 + 1e-12);
 }
 
 TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {

@@ -221,13 +221,12 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
     EXPECT_GT(result->report.hole_nodes, 0u);
 }
 
-// rotor_small.off (genus 1, walls about a cell thick at this size): the optimisation in the mean
-// size left 47 to 51 hexes inverted at 3,000 hexes (clusters crushed against the walls); the second
-// run from the placed nodes, each hex judged in its own size, leaves none, and a note says so. (On
-// the uniform grid only: the refined retry, for the 182 triangles the grid misses at this size, is
-// kept here.)
-TEST(RealCadModel, RotorSmallIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
-    const auto path = model("rotor_small.off");
+// rotor.off: the optimisation in the mean size leaves a hex inverted at 3,000 hexes; the second
+// run from the placed nodes, each hex judged in its own size, leaves none, and a note says so (on
+// the uniform grid only: no refined retry). rotor_small was this case (47 to 51 hexes inverted)
+// until the surface's sharp edges were sampled for the coverage ties.
+TEST(RealCadModel, RotorIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
+    const auto path = model("rotor.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
     auto result = mesh_model(path, 3000, 0.0);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
