@@ -210,6 +210,29 @@ TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
     EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "volume");
 }
 
+// A prism 2 long whose cross-section is a triangle of base 1 and apex angle 40 degrees: one ridge
+// of 40 degrees and two edges of 70, each a single long triangle edge. At 3,000 hexes the mesh cut
+// the ridge off by 7.1 % of the diagonal, and lost more than 0.5 % of the volume, while the coverage
+// ties had samples only at the prism's corners and its triangles' centres; with samples along the
+// sharp edges, 2.2 % (2.7 % on one thread) and 0.0 %.
+TEST(SurfaceToHex, AWedgesSharpEdgesAreNotCutOff) {
+    const double height = 0.5 / std::tan(20.0 * std::numbers::pi / 180.0), length = 2.0;
+    TriangleArrays wedge;
+    wedge.points = {{-0.5, 0, 0}, {0.5, 0, 0}, {0, 0, height}, {-0.5, length, 0}, {0.5, length, 0}, {0, length, height}};
+    wedge.triangles = {{0, 1, 2}, {3, 5, 4}, {0, 4, 1}, {0, 3, 4}, {1, 5, 2}, {1, 4, 5}, {2, 3, 0}, {2, 5, 3}};
+    SurfaceToHexOptions options;
+    options.target_hexes = 3000;
+    auto result = surface_to_hex(surface_of(wedge), options);
+    ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
+    EXPECT_FALSE(result->report.flipped);  // wound counter-clockwise seen from outside
+    const Judged j = judge(result->mesh);
+    EXPECT_EQ(j.inverted, 0u);
+    EXPECT_GE(j.min_sj, 0.3);
+    EXPECT_LE(result->report.fidelity.hausdorff_relative(), 0.035);
+    const double enclosed = height * length / 2.0;
+    EXPECT_NEAR(j.volume, enclosed, 0.005 * enclosed);
+}
+
 TEST(SurfaceToHex, ConditionObjectiveStillUntanglesTheFreshSheets) {
     // A lumpy sphere (examples/surfaces/make_surface.py's blob) whose placed sheets hold inverted
     // hexes. The case that needs the mean-ratio untangling first is bunny00.off at 30k hexes (80
