@@ -321,12 +321,12 @@ private:
     void tie_coverage(HexObjective& objective, const std::vector<double>& x) {
         if (constraints_.coverage_weight() <= 0.0 || constraints_.coverage_quads().empty() || !constraints_.surface() || !all_finite(x)) return;
         objective.write_back(x, mesh_);
+        // Once per run, the sharp edges sampled about a mean edge length apart.
+        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface(), objective.length_scale());
         // Not searched from hints (each sample's last quad, as the projections are): where a
         // sample's closest point is a corner or edge of the quads, the hint keeps the triangle
         // found first, whose normal decides the facing test, and the ties let go of tips (bull at
         // 30k: Hausdorff 1.18 -> 3.81 %; docs/benchmarks.md).
-        // Once per run, the sharp edges sampled about a cell's edge apart.
-        if (!samples_) samples_ = opt_detail::surface_samples(*constraints_.surface(), objective.length_scale());
         objective.set_plane_ties(opt_detail::coverage_ties(mesh_, constraints_, *samples_, 6.0 * objective.length_scale(), options_.threads),
                                  constraints_.coverage_weight(), constraints_.coverage_tolerance(), constraints_.coverage_reach());
     }

@@ -57,6 +57,7 @@ SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
     struct SharpEdge {
         std::array<std::int32_t, 2> vertices;
         std::array<std::size_t, 2> triangles;
+        Vec3 bisector;  // unit
     };
     std::vector<SharpEdge> sharp;
     std::vector<std::int32_t> sharp_sides(st.size(), 0);
@@ -67,7 +68,11 @@ SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
         if (i > 0 && sides[i - 1].vertices == x.vertices) continue;
         const Vec3 nx = unit_normal(x.triangle), ny = unit_normal(y.triangle);
         if (length(nx) == 0.0 || length(ny) == 0.0 || !(dot(nx, ny) < cos_sharp)) continue;
-        sharp.push_back({x.vertices, {x.triangle, y.triangle}});
+        // Two triangles folded (nearly) flat onto each other, or wound against each other, have
+        // no bisector to face along: left out, their centres keeping their shares.
+        const Vec3 bisector = nx + ny;
+        if (!(length(bisector) > 1e-6)) continue;
+        sharp.push_back({x.vertices, {x.triangle, y.triangle}, bisector / length(bisector)});
         ++sharp_sides[x.triangle];
         ++sharp_sides[y.triangle];
     }
@@ -85,7 +90,9 @@ SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
             vertex_normal[static_cast<std::size_t>(k)] = vertex_normal[static_cast<std::size_t>(k)] + n;
             vertex_area[static_cast<std::size_t>(k)] += area / 6.0;
         }
-        // The centre keeps half the area less a sixth for each sharp edge sampled along.
+        // The centre keeps half the area less a sixth for each sharp edge sampled along (nothing,
+        // and no sample, where all three are).
+        if (sharp_sides[t] == 3) continue;
         out.points.push_back((point(tri[0]) + point(tri[1]) + point(tri[2])) / 3.0);
         out.normals.push_back(n / (2.0 * area));
         out.areas.push_back(area * (0.5 - static_cast<double>(sharp_sides[t]) / 6.0));
@@ -102,15 +109,12 @@ SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
     for (const SharpEdge& e : sharp) {
         const Vec3 p0 = point(e.vertices[0]), p1 = point(e.vertices[1]);
         const double parts = std::min(std::ceil(length(p1 - p0) / spacing), 1e4);
-        const Vec3 bisector = unit_normal(e.triangles[0]) + unit_normal(e.triangles[1]);
-        const double len = length(bisector);
-        if (!(len > 0.0)) continue;  // two triangles folded flat onto each other
         double area = 0.0;
         for (std::size_t t : e.triangles)
             area += 0.5 * length(cross(point(st[t][1]) - point(st[t][0]), point(st[t][2]) - point(st[t][0]))) / 6.0;
         for (double k = 1.0; k < parts; k += 1.0) {
             out.points.push_back(p0 + (p1 - p0) * (k / parts));
-            out.normals.push_back(bisector / len);
+            out.normals.push_back(e.bisector);
             out.areas.push_back(area / (parts - 1.0));
         }
     }

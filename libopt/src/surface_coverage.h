@@ -32,12 +32,16 @@ struct PlaneTie {
 inline constexpr double sharp_edge_degrees = 35.0;
 
 /// The samples of a surface, degenerate triangles left out: its triangle centres, its vertices
-/// (area-weighted normals; a sixth of each of their triangles' areas), and, along each sharp edge
-/// longer than `spacing` (0: none), points at most `spacing` apart facing out along the edge's
-/// bisector, sharing a sixth of each of its two triangles' areas. A triangle's centre has the half
-/// of its area left: a sixth less for each of its sharp edges sampled. The areas add up to the
-/// surface's. Sampling the edges keeps a CAD model's flat faces from meeting the mesh only at
-/// their corners and centres (3torus at 30k: docs/benchmarks.md).
+/// (area-weighted normals; a sixth of each of their triangles' areas; left out where those normals
+/// cancel), and points along its sharp edges. A sharp edge is one shared by exactly two triangles
+/// (by vertex index) whose normals bend by more than sharp_edge_degrees but are not folded flat
+/// onto each other; along each one longer than `spacing` (not positive or not finite: none), points
+/// at most `spacing` apart (at most 9,999 per edge) face out along the edge's bisector and share a
+/// sixth of each of its two triangles' areas. A triangle's centre has the half of its area left: a
+/// sixth less for each of its sharp edges sampled (no centre where all three are). So the areas
+/// add up to the surface's but for the vertices left out. Sampling the edges keeps a CAD model's
+/// flat faces from meeting the mesh only at their corners and centres (3torus at 30k:
+/// docs/benchmarks.md).
 struct SurfaceSamples {
     std::vector<Vec3> points, normals;
     std::vector<double> areas;

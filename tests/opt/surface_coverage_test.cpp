@@ -153,6 +153,26 @@ TEST(SurfaceSamples, ASharpEdgeIsSampledAtMostTheSpacingApartFacingOutAlongItsBi
     EXPECT_LE(gap, 0.25 + 1e-12);
 }
 
+TEST(SurfaceSamples, OnlyEdgesOfTwoTrianglesNotFoldedFlatAreSampled) {
+    // A fin on the roof's ridge: three triangles on the ridge, none of its edges two-sided.
+    std::vector<Vec3> p{{-1, 0, 0}, {0, 0, 1}, {1, 0, 0}, {-1, 4, 0}, {0, 4, 1}, {1, 4, 0}, {0, 2, 3}};
+    std::vector<std::array<std::int32_t, 3>> t{{0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}, {1, 4, 6}};
+    auto fin = TriangleSurface::from_triangles(p, t);
+    ASSERT_TRUE(static_cast<bool>(fin));
+    const auto s = opt_detail::surface_samples(*fin, 0.25);
+    EXPECT_EQ(s.points.size(), 5u + 7u);  // the centres and the vertices only
+    EXPECT_NEAR(total_area(s), fin->area(), 1e-12);
+    // A triangle and its reverse: every edge bends by 180 degrees, with no bisector to face along.
+    // Nothing is sampled along them, the centres keep their halves, the vertices (their normals
+    // cancelling) are left out.
+    auto folded = TriangleSurface::from_triangles({{0, 0, 0}, {4, 0, 0}, {0, 4, 0}}, {{0, 1, 2}, {0, 2, 1}});
+    ASSERT_TRUE(static_cast<bool>(folded));
+    const auto f = opt_detail::surface_samples(*folded, 0.25);
+    ASSERT_EQ(f.points.size(), 2u);
+    EXPECT_NEAR(f.areas[0], 4.0, 1e-12);
+    EXPECT_NEAR(f.areas[1], 4.0, 1e-12);
+}
+
 TEST(SurfaceCoverage, TiesPullOnlyBeyondTheToleranceFromTheTangentPlane) {
     // Unit cubes in [0, 2]^3 under the plate z = 2.5: every sample is 0.5 above the top quads.
     const HexMesh mesh = make_grid(2, 2, 2, {0, 0, 0}, {2, 2, 2});

@@ -94,9 +94,10 @@ public:
     /// normal pointing out of the solid. When the L-BFGS optimiser starts, every sample of the
     /// surface (its vertices, its triangle centres, and points at most the mean edge length h apart
     /// along its sharp edges, where the triangles' normals bend by more than 35 degrees, facing out
-    /// along the edge's bisector) is tied to the closest point of these quads that faces it, and a term weight * (a / h^2) * (|n . (p - s)| / h - tolerance)^2 joins the
-    /// objective once that point p leaves the sample's tangent plane by more than `tolerance` h
-    /// (s the sample, n the surface normal there, a its share of the surface's area, h the mean edge
+    /// along the edge's bisector) is tied to the closest point of these quads that faces it, and a
+    /// term weight * (a / h^2) * (|n . (p - s)| / h - tolerance)^2 joins the objective once that
+    /// point p leaves the sample's tangent plane by more than `tolerance` h (s the sample, n the
+    /// surface normal there, a its share of the surface's area, h the mean edge
     /// length). Sliding along flat parts costs nothing up to the reach below; sliding off a tip, an
     /// ear or the crest of a thin part — what a closest-point projection lets drift — does. A second
     /// term of the same weight, weight * (a / h^2) * (|p - s| / h - reach)^2, joins once p is
