@@ -30,8 +30,9 @@ SurfaceSamples surface_samples(const TriangleSurface& surface, double spacing) {
     const auto st = surface.triangles();
     auto point = [&](std::int32_t k) { return sp[static_cast<std::size_t>(k)]; };
 
-    // The sharp edges longer than the spacing: two triangles whose normals bend by more than
-    // sharp_edge_degrees, sorted by their two vertices, each with its triangles.
+    // The triangles' sides longer than the spacing, sorted by their two vertices: an edge's sides
+    // are neighbours, and an edge of exactly two whose normals bend by more than
+    // sharp_edge_degrees is a sharp edge to sample.
     struct Side {
         std::array<std::int32_t, 2> vertices;
         std::size_t triangle;
