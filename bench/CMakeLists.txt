@@ -3,6 +3,7 @@
 #   sheet_bench     all sheets / chords, one sheet from one edge, extract sheet, pillow
 #   quality_bench   hex_metrics / hex_scaled_jacobian / summarize_quality over a perturbed grid
 #   opt_bench       untangle / optimise / smooth on the optimiser cases (a table for docs/benchmarks.md)
+#   closest_point_bench  closest-point queries of TriangleSurface against CGAL's AABB tree
 #   vtk_peer_bench  the same work in VTK 9 plus both programs above, so one run times both sides;
 #                   built only when VTK 9 is installed (scripts/install-bench-deps.sh), so the
 #                   normal CI build does not need it.
@@ -37,3 +38,9 @@ target_link_libraries(opt_bench PRIVATE hexsheet::opt hexsheet::sheet hexsheet_w
 add_executable(winding_number_bench winding_number_bench.cpp)
 target_include_directories(winding_number_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/surface_cases.h
 target_link_libraries(winding_number_bench PRIVATE hexsheet::sheet benchmark::benchmark_main hexsheet_warnings)
+
+# Closest-point queries: TriangleSurface's own tree against CGAL's AABB tree in the same run.
+find_package(CGAL REQUIRED)
+add_executable(closest_point_bench closest_point_bench.cpp)
+target_include_directories(closest_point_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # tests/surface_cases.h
+target_link_libraries(closest_point_bench PRIVATE hexsheet::opt CGAL::CGAL benchmark::benchmark_main hexsheet_warnings)

@@ -1,6 +1,6 @@
 # libopt: node placement for hex meshes: untangling, condition-number and mean-ratio optimisation
 # (Ceres), Laplacian / smart Laplacian / centroidal-area smoothing, surface and curve constraints.
-# Target hexsheet::opt. Ceres, CGAL, OpenMesh and TBB are private: they never appear in the
+# Target hexsheet::opt. Ceres, OpenMesh and TBB are private: they never appear in the
 # public headers, so a user links hexsheet::opt and needs none of their headers.
 file(GLOB HEXSHEET_OPT_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(hexsheet_opt ${HEXSHEET_OPT_SOURCES})
@@ -13,11 +13,10 @@ target_include_directories(hexsheet_opt
 
 find_package(Ceres 2.1 REQUIRED)
 find_package(OpenMesh REQUIRED)
-find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
 target_link_libraries(hexsheet_opt PUBLIC hexsheet::hex
   PRIVATE $<BUILD_INTERFACE:hexsheet_warnings> $<BUILD_INTERFACE:Ceres::ceres> $<BUILD_INTERFACE:OpenMeshCore>
-  $<BUILD_INTERFACE:CGAL::CGAL> $<BUILD_INTERFACE:TBB::tbb>)
+  $<BUILD_INTERFACE:TBB::tbb>)
 target_compile_definitions(hexsheet_opt PRIVATE _USE_MATH_DEFINES)
 
 install(TARGETS hexsheet_opt EXPORT hexsheetTargets

@@ -1,5 +1,6 @@
 #include "hexsheet/opt/triangle_surface.h"
 
+#include "closest_point_tree.h"
 #include "off_file.h"
 #include "ply_file.h"
 #include "surface_file_checks.h"
@@ -9,12 +10,6 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 // clang-format on
-
-#include <CGAL/AABB_segment_primitive.h>
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
 #include <cctype>
@@ -31,15 +26,6 @@
 namespace hexsheet {
 namespace {
 
-using Kernel = CGAL::Simple_cartesian<double>;
-using CgalPoint = Kernel::Point_3;
-using CgalTriangle = Kernel::Triangle_3;
-using CgalSegment = Kernel::Segment_3;
-using TrianglePrimitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<CgalTriangle>::const_iterator>;
-using TriangleTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, TrianglePrimitive>>;
-using SegmentPrimitive = CGAL::AABB_segment_primitive<Kernel, std::vector<CgalSegment>::const_iterator>;
-using SegmentTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, SegmentPrimitive>>;
-
 // Double-precision points: OpenMesh's default TriMesh stores floats.
 struct OpenMeshTraits : OpenMesh::DefaultTraits {
     using Point = OpenMesh::Vec3d;
@@ -48,12 +34,10 @@ struct OpenMeshTraits : OpenMesh::DefaultTraits {
 using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<OpenMeshTraits>;
 
 bool is_finite(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-CgalPoint to_cgal(const Vec3& p) { return {p.x, p.y, p.z}; }
-Vec3 from_cgal(const CgalPoint& p) { return {p.x(), p.y(), p.z()}; }
 
 // A triangle whose area is below this fraction of its longest edge squared is treated as the
-// segment of its longest edge: CGAL projects onto the supporting plane, which such a triangle
-// does not define well, and the segment is within 1e-12 relative of the triangle anyway.
+// segment of its longest edge: the projection onto its supporting plane is not well defined, and
+// the segment is within 1e-12 relative of the triangle anyway.
 constexpr double degenerate_area_ratio = 1e-12;
 
 }  // namespace
@@ -65,20 +49,14 @@ struct TriangleSurface::Impl {
     double diagonal = 0.0;
     double area = 0.0;
 
-    // Proper triangles in one tree, degenerate ones (as their longest edge) in another; the
-    // parallel index arrays map tree entries back to triangle indices. The trees hold iterators
-    // into these vectors, so Impl never moves (TriangleSurface moves its pointer).
-    std::vector<CgalTriangle> tree_triangles;
-    std::vector<std::int32_t> tree_triangle_index;
-    std::vector<std::int32_t> tree_position;  // triangle index -> its entry in tree_triangles, or -1
-    std::vector<CgalSegment> tree_segments;
-    std::vector<std::int32_t> tree_segment_index;
-    TriangleTree triangle_tree;
-    SegmentTree segment_tree;
+    // Every triangle, the degenerate ones as their longest edge, named by their index.
+    opt_detail::ClosestPointTree tree;
 
     Impl(std::vector<Vec3> points_in, std::vector<std::array<std::int32_t, 3>> triangles_in)
         : points(std::move(points_in)), triangles(std::move(triangles_in)) {
         normals.resize(triangles.size());
+        std::vector<opt_detail::ClosestPointTree::Primitive> primitives;
+        primitives.reserve(triangles.size());
         Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
         Vec3 hi = -lo;
         for (std::size_t t = 0; t < triangles.size(); ++t) {
@@ -96,34 +74,20 @@ struct TriangleSurface::Impl {
             const double longest_squared = std::max({squared_length(b - a), squared_length(c - b), squared_length(a - c)});
             if (twice_area > degenerate_area_ratio * longest_squared) {
                 normals[t] = n / twice_area;
-                tree_triangles.emplace_back(to_cgal(a), to_cgal(b), to_cgal(c));
-                tree_triangle_index.push_back(static_cast<std::int32_t>(t));
+                primitives.push_back({a, b, c, static_cast<std::int32_t>(t), false});
             } else {
                 // The longest edge covers a collinear triangle.
                 const std::array<std::pair<const Vec3*, const Vec3*>, 3> edges{{{&a, &b}, {&b, &c}, {&c, &a}}};
                 const auto longest = *std::max_element(edges.begin(), edges.end(), [](const auto& x, const auto& y) {
                     return squared_length(*x.second - *x.first) < squared_length(*y.second - *y.first);
                 });
-                tree_segments.emplace_back(to_cgal(*longest.first), to_cgal(*longest.second));
-                tree_segment_index.push_back(static_cast<std::int32_t>(t));
+                primitives.push_back({*longest.first, *longest.second, *longest.second, static_cast<std::int32_t>(t), true});
             }
         }
         if (!triangles.empty()) diagonal = length(hi - lo);
-        tree_position.assign(triangles.size(), -1);
-        for (std::size_t i = 0; i < tree_triangle_index.size(); ++i)
-            tree_position[static_cast<std::size_t>(tree_triangle_index[i])] = static_cast<std::int32_t>(i);
-        // Build both trees and their search hints now: later (const) queries then never build
-        // anything, which is what makes them safe to run from several threads.
-        if (!tree_triangles.empty()) {
-            triangle_tree.insert(tree_triangles.cbegin(), tree_triangles.cend());
-            triangle_tree.build();
-            triangle_tree.accelerate_distance_queries();
-        }
-        if (!tree_segments.empty()) {
-            segment_tree.insert(tree_segments.cbegin(), tree_segments.cend());
-            segment_tree.build();
-            segment_tree.accelerate_distance_queries();
-        }
+        // Built now: later (const) queries never build anything, which makes them safe to run
+        // from several threads.
+        tree = opt_detail::ClosestPointTree(std::move(primitives));
     }
     Impl(const Impl&) = delete;
     Impl& operator=(const Impl&) = delete;
@@ -246,37 +210,12 @@ TriangleSurface TriangleSurface::from_boundary(const HexMesh& mesh) {
 SurfacePoint TriangleSurface::closest(const Vec3& p) const { return closest(p, -1); }
 
 SurfacePoint TriangleSurface::closest(const Vec3& p, std::int32_t hint) const {
-    // A surface without triangles (from_boundary of an empty mesh) has no closest point.
-    SurfacePoint best{p, {0, 0, 0}, -1, std::numeric_limits<double>::infinity()};
-    const CgalPoint query = to_cgal(p);
-    if (!impl_->tree_triangles.empty()) {
-        const std::int32_t entry =
-            hint >= 0 && static_cast<std::size_t>(hint) < impl_->tree_position.size() ? impl_->tree_position[static_cast<std::size_t>(hint)] : -1;
-        TriangleTree::Point_and_primitive_id found;
-        if (entry >= 0) {
-            // The hint's own closest point (on the surface, so a valid start) bounds the traversal.
-            const auto start = impl_->tree_triangles.cbegin() + entry;
-            found = impl_->triangle_tree.closest_point_and_primitive(query, {Kernel::Construct_projected_point_3()(*start, query), start});
-        } else {
-            found = impl_->triangle_tree.closest_point_and_primitive(query);
-        }
-        const auto& [point, id] = found;
-        const std::size_t t =
-            static_cast<std::size_t>(impl_->tree_triangle_index[static_cast<std::size_t>(id - impl_->tree_triangles.cbegin())]);
-        best = {from_cgal(point), impl_->normals[t], static_cast<std::int32_t>(t), length(from_cgal(point) - p)};
-    }
-    // A degenerate triangle wins only when strictly closer, so that a proper triangle beside it
-    // gives the normal.
-    if (!impl_->tree_segments.empty()) {
-        const auto [point, id] = impl_->segment_tree.closest_point_and_primitive(query);
-        const double distance = length(from_cgal(point) - p);
-        if (distance < best.distance) {
-            const std::size_t t =
-                static_cast<std::size_t>(impl_->tree_segment_index[static_cast<std::size_t>(id - impl_->tree_segments.cbegin())]);
-            best = {from_cgal(point), {0, 0, 0}, static_cast<std::int32_t>(t), distance};
-        }
-    }
-    return best;
+    // A surface without triangles (from_boundary of an empty mesh) has no closest point. A
+    // degenerate triangle wins only when strictly closer, so that a proper triangle beside it
+    // gives the normal (ClosestPointTree's rule).
+    const opt_detail::ClosestPointTree::Hit hit = impl_->tree.closest(p, hint);
+    if (hit.id < 0) return {p, {0, 0, 0}, -1, std::numeric_limits<double>::infinity()};
+    return {hit.point, impl_->normals[static_cast<std::size_t>(hit.id)], hit.id, std::sqrt(hit.squared_distance)};
 }
 
 std::span<const Vec3> TriangleSurface::points() const { return impl_->points; }

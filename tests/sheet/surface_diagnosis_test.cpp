@@ -742,7 +742,7 @@ TEST_F(SurfaceDiagnosisFiles, DiagnosisOfWhatTheReadersRead) {
         obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) + "\n";
     }
     const SurfaceDiagnosis expected = s.diagnose();
-    for (const std::string path : {write("broken.off", off), write("broken.obj", obj)}) {
+    for (const std::string& path : {write("broken.off", off), write("broken.obj", obj)}) {
         const bool openmesh = path.ends_with(".obj");
         auto surface = TriangleSurface::read(path);
         ASSERT_TRUE(surface) << surface.error().message;

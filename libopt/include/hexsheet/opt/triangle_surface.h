@@ -1,5 +1,6 @@
-// A closed or open triangle surface that mesh vertices slide on: closest-point queries through an
-// AABB tree (CGAL, private), reading through OpenMesh (OFF, OBJ, STL, PLY).
+// A closed or open triangle surface that mesh vertices slide on: closest-point queries through a
+// bounding-box tree (our own, private: libopt/src/closest_point_tree.h), reading through OpenMesh
+// (OFF, OBJ, STL, PLY).
 #pragma once
 
 #include <array>
