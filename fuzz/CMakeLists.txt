@@ -14,10 +14,10 @@ endforeach()
 # The triangle-surface readers live in libopt, whose optimiser the fuzz build leaves out: the
 # target compiles the reading sources itself.
 find_package(OpenMesh REQUIRED)
-find_package(CGAL REQUIRED)
 add_executable(surface_fuzz surface_fuzz.cpp ${PROJECT_SOURCE_DIR}/libopt/src/triangle_surface.cpp
+  ${PROJECT_SOURCE_DIR}/libopt/src/closest_point_tree.cpp
   ${PROJECT_SOURCE_DIR}/libopt/src/surface_file_checks.cpp ${PROJECT_SOURCE_DIR}/libopt/src/off_file.cpp
   ${PROJECT_SOURCE_DIR}/libopt/src/ply_file.cpp)
-target_link_libraries(surface_fuzz PRIVATE hexsheet::hex OpenMeshCore CGAL::CGAL)
+target_link_libraries(surface_fuzz PRIVATE hexsheet::hex OpenMeshCore)
 target_include_directories(surface_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/libopt/include ${PROJECT_SOURCE_DIR}/libopt/src)
 target_link_options(surface_fuzz PRIVATE -fsanitize=fuzzer)

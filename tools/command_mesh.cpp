@@ -46,7 +46,7 @@ nlohmann::json report_json(const SurfaceToHexReport& r, const std::string& input
         {"notes", r.notes},
         {"size", r.size},
         {"background_hexes", r.background_hexes},
-        {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}, {"missed_triangles", r.missed_triangles}}},
+        {"refinement", {{"refined_cells", r.refined_cells}, {"transition_cells", r.transition_cells}, {"missed_triangles", r.missed_triangles}, {"short_points", r.short_points}}},
         {"crossed_hexes", r.crossed_hexes},
         {"inside_hexes", r.inside_hexes},
         {"gap_hexes", r.gap_hexes},
@@ -216,7 +216,8 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--retry-missed", options->retry_missed,
                         "On a uniform grid: when its solid (repaired, its islands dropped) misses parts of the surface by more than this "
-                        "many cells or its mesh keeps hexes inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
+                        "many cells, its optimised mesh falls that far short of points of the surface (a tip that receded) or keeps hexes "
+                        "inverted, mesh again with the grid refined there and keep that mesh if it leaves fewer hexes "
                         "inverted, or as many and is closer to the surface without its minimum scaled Jacobian falling below both the "
                         "first's and 0.3, or at most 5 % farther with its minimum at 0.3 or above where the first's is below; where the first mesh is valid with a minimum of 0.3 or more and the refined one has hexes at "
                         "or below 0.3, mesh a third time with the grid refined around them too, and keep it by the same rule (0: never)")

@@ -31,6 +31,13 @@ float up(double v) {
     return static_cast<double>(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
+Vec3 on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+    const Vec3 ab = b - a;
+    const double ab2 = squared_length(ab);
+    if (!(ab2 > 0.0)) return a;
+    return a + std::clamp(dot(p - a, ab) / ab2, 0.0, 1.0) * ab;
+}
+
 Vec3 on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     // The Voronoi regions of the corners, then of the edges, then the face (Ericson 5.1.5).
     const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -48,15 +55,21 @@ Vec3 on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
     if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
     const double va = d3 * d6 - d5 * d4;
     if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-    const double scale = 1.0 / (va + vb + vc);
-    return a + (vb * scale) * ab + (vc * scale) * ac;
-}
-
-Vec3 on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
-    const Vec3 ab = b - a;
-    const double ab2 = squared_length(ab);
-    if (!(ab2 > 0.0)) return a;
-    return a + std::clamp(dot(p - a, ab) / ab2, 0.0, 1.0) * ab;
+    // The face. va + vb + vc is the squared cross product |ab x ac|^2, computed from differences
+    // of products of dots, whose rounding grows as a triangle thins: on a sliver of 1e-6 (twice
+    // its area over its longest edge squared) the point came out 1e-6 too far on a unit
+    // triangle. Below 1e-4 the answer is the closer of that point (where it lies on the
+    // triangle) and the edges' closest point (the face is within the sliver's width of them).
+    const double sum = va + vb + vc, scale = 1.0 / sum;
+    const double v = vb * scale, w = vc * scale;
+    const Vec3 face = a + v * ab + w * ac;
+    const double longest2 = std::max({dot(ab, ab), dot(ac, ac), squared_length(c - b)});
+    if (sum > 1e-8 * longest2 * longest2) return face;
+    Vec3 best = on_segment(p, a, b);
+    for (const Vec3& q : {on_segment(p, b, c), on_segment(p, c, a)})
+        if (squared_length(q - p) < squared_length(best - p)) best = q;
+    if (v >= 0.0 && w >= 0.0 && v + w <= 1.0 && squared_length(face - p) < squared_length(best - p)) best = face;
+    return best;
 }
 
 }  // namespace
@@ -76,7 +89,7 @@ ClosestPointTree::ClosestPointTree(std::vector<Primitive> primitives) : primitiv
     build(centres);
     std::int32_t max_id = -1;
     for (const Primitive& q : primitives_) max_id = std::max(max_id, q.id);
-    position_.assign(static_cast<std::size_t>(max_id + 1), -1);
+    position_.assign(static_cast<std::size_t>(max_id) + 1, -1);
     for (std::size_t i = 0; i < primitives_.size(); ++i)
         if (primitives_[i].id >= 0) position_[static_cast<std::size_t>(primitives_[i].id)] = static_cast<std::int32_t>(i);
 }
@@ -148,6 +161,9 @@ ClosestPointTree::Hit ClosestPointTree::closest(const Vec3& p, std::int32_t hint
     Hit best;
     if (nodes_.empty()) return best;
     bool best_is_segment = false;
+    // Boxes as far as the best are opened only while it is a segment (a triangle there may tie
+    // with it and wins); else many coincident primitives would all be opened.
+    const auto pruned = [&](double box) { return box > best.squared_distance || (box == best.squared_distance && best.id >= 0 && !best_is_segment); };
     std::int32_t best_primitive = -1;
     const auto consider = [&](std::int32_t primitive) {
         if (primitive == best_primitive) return;
@@ -170,8 +186,7 @@ ClosestPointTree::Hit ClosestPointTree::closest(const Vec3& p, std::int32_t hint
     ++top;
     while (top > 0) {
         --top;
-        // Boxes as far as the best are still opened: a triangle there may tie with a segment.
-        if (stack_distance[static_cast<std::size_t>(top)] > best.squared_distance) continue;
+        if (pruned(stack_distance[static_cast<std::size_t>(top)])) continue;
         const Node& node = nodes_[static_cast<std::size_t>(stack[static_cast<std::size_t>(top)])];
         if (node.count > 0) {
             for (std::int32_t i = node.first; i < node.first + node.count; ++i) consider(i);
@@ -185,16 +200,22 @@ ClosestPointTree::Hit ClosestPointTree::closest(const Vec3& p, std::int32_t hint
         const bool left_first = dl <= dr;
         const std::int32_t near = left_first ? node.first : node.first + 1, far = left_first ? node.first + 1 : node.first;
         const double dnear = left_first ? dl : dr, dfar = left_first ? dr : dl;
-        if (dfar <= best.squared_distance) {
+        if (!pruned(dfar)) {
             stack[static_cast<std::size_t>(top)] = far;
             stack_distance[static_cast<std::size_t>(top)] = dfar;
             ++top;
         }
-        if (dnear <= best.squared_distance) {
+        if (!pruned(dnear)) {
             stack[static_cast<std::size_t>(top)] = near;
             stack_distance[static_cast<std::size_t>(top)] = dnear;
             ++top;
         }
+    }
+    // A query with a NaN coordinate compares false with every box and primitive: it gets the
+    // first primitive (a NaN distance), not "no primitive", which only an empty tree answers.
+    if (best.id < 0) {
+        const Primitive& q = primitives_.front();
+        best = {q.segment ? on_segment(p, q.a, q.b) : on_triangle(p, q.a, q.b, q.c), q.id, std::numeric_limits<double>::quiet_NaN()};
     }
     return best;
 }

@@ -48,7 +48,8 @@ public:
     /// the triangle. `hint` (a primitive's id, from an earlier answer for a point near p; -1 or
     /// unknown: none) bounds the search by its own distance, so a point that moved a little is
     /// found after a few boxes; the answer is a closest point whatever the hint, though where
-    /// several triangles are equally close it may name another of them. Safe from several threads.
+    /// several triangles are equally close it may name another of them. A query with a NaN
+    /// coordinate gets some primitive and a NaN distance. Safe from several threads.
     Hit closest(const Vec3& p, std::int32_t hint = -1) const;
 
     bool empty() const { return primitives_.empty(); }

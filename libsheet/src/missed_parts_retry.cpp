@@ -1,6 +1,7 @@
 // surface_to_hex: the pipeline, run a second time on a grid refined where the first run's
-// uniform grid missed parts of the surface (a tail thinner than a cell) or left hexes inverted (a
-// wall about a cell thick), and a third time where that refined mesh is poor, keeping the best mesh;
+// uniform grid missed parts of the surface (a tail thinner than a cell), its optimised mesh fell
+// short of the surface (a horn's tip that receded) or left hexes inverted (a wall about a cell
+// thick), and a third time where that refined mesh is poor, keeping the best mesh;
 // and once more without the wall hexes where they were kept against the topology rule.
 #include <algorithm>
 #include <chrono>
@@ -69,12 +70,17 @@ Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const
     const std::size_t inverted = inverted_at.size();
     refine_at.insert(refine_at.end(), inverted_at.begin(), inverted_at.end());
     const std::size_t missed = first->report.missed_triangles;
-    if (missed == 0 && inverted == 0) return first;
+    const std::size_t short_points = first->report.short_points;
+    if (missed == 0 && short_points == 0 && inverted == 0) return first;
 
     const std::string cells = std::to_string(options.retry_missed);
+    std::vector<std::string> parts;
+    if (missed > 0) parts.push_back(std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell of the uniform grid's solid");
+    if (short_points > 0)
+        parts.push_back(std::to_string(short_points) + " points of the surface lay more than " + cells + " cells outside the uniform grid's optimised mesh");
+    if (inverted > 0) parts.push_back((parts.empty() ? "the uniform grid's mesh had " : "its mesh had ") + std::to_string(inverted) + " hexes inverted");
     std::string what;
-    if (missed > 0) what = std::to_string(missed) + " triangles lay more than " + cells + " cells from every cell of the uniform grid's solid";
-    if (inverted > 0) what += (what.empty() ? "the uniform grid's mesh had " : " and its mesh had ") + std::to_string(inverted) + " hexes inverted";
+    for (std::size_t i = 0; i < parts.size(); ++i) what += (i == 0 ? "" : i + 1 == parts.size() ? " and " : ", ") + parts[i];
     if (options.progress) options.progress("retry: " + what + ": meshing again with the grid refined around them");
     SurfaceToHexOptions again = options;
     again.refine_missed = options.retry_missed;
@@ -141,6 +147,7 @@ Result<SurfaceToHexResult> mesh_with_retry(const TriangleSurface& surface, const
         again.refine_at.insert(again.refine_at.end(), poor_at.begin(), poor_at.end());
     }
     kept.report.missed_triangles = missed;
+    kept.report.short_points = short_points;
     kept.report.notes.push_back(what + ": " + tried + "; the uniform grid " + uniform_summary + ": the " + kept_name + " grid's mesh is kept");
     for (StageReport& stage : not_kept) {
         kept.report.total_seconds += stage.seconds;

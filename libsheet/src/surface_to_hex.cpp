@@ -236,11 +236,12 @@ std::vector<Cell> grow_by_rings(const HexMesh& mesh, std::vector<Cell> cells, in
     return cells;
 }
 
-// Where the mesh fell short of the surface (a tip, an ear, the crest of a thin part): the hexes
-// of `solid` whose boundary faces hold the point of the mesh closest to a point of the surface (a
-// vertex or a triangle centre) that lies outside the mesh and farther than `reach` from it, and
-// the largest such distance of any point outside.
+// Where the mesh fell short of the surface (a tip, an ear, the crest of a thin part): the points
+// of the surface (vertices and triangle centres) that lie outside the mesh and farther than
+// `reach` from it, the hexes of `solid` whose boundary faces hold the point of the mesh closest to
+// one, and the largest such distance of any point outside.
 struct ShortOfTheSurface {
+    std::vector<Vec3> points;
     std::vector<Cell> cells;
     double farthest = 0.0;
 };
@@ -264,8 +265,9 @@ ShortOfTheSurface short_of_the_surface(const HexMesh& mesh, std::span<const Cell
     const std::size_t samples = surface_points.size() + surface_triangles.size();
     std::vector<double> distance(samples, 0.0);
     std::vector<std::int32_t> quad_of(samples, -1);  // the quad short of the sample, if any
+    std::vector<Vec3> sample(samples);
     tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t i) {
-        Vec3 s;
+        Vec3& s = sample[i];
         if (i < surface_points.size()) {
             s = surface_points[i];
         } else {
@@ -282,6 +284,8 @@ ShortOfTheSurface short_of_the_surface(const HexMesh& mesh, std::span<const Cell
     for (std::int32_t q : quad_of)
         if (q >= 0) short_quad[static_cast<std::size_t>(q)] = 1;
     ShortOfTheSurface out;
+    for (std::size_t i = 0; i < samples; ++i)
+        if (quad_of[i] >= 0) out.points.push_back(sample[i]);
     for (std::size_t i = 0; i < short_quad.size(); ++i)
         if (short_quad[i]) out.cells.push_back(mesh.halfface_cell(boundary.quads[i]));
     for (double d : distance) out.farthest = std::max(out.farthest, d);
@@ -965,6 +969,14 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                 for (Vertex v : mesh.vertices()) mesh.set_position(v, first_positions[static_cast<std::size_t>(v.idx())]);
                 report.notes.push_back("judging each hex in its own size left " + count_text(again) + " hexes inverted, no fewer: the first run is kept");
             }
+        }
+        if (seek_missed) {
+            // For the retry too: the points of the surface the optimised mesh fell short of by more
+            // than retry_missed cells (a tip the sliding let recede: triceratops's horn at 30k, 1.8
+            // cells short, where its solid missed nothing).
+            ShortOfTheSurface short_points = short_of_the_surface(mesh, cells_where_material(mesh, 1), *surface, options.retry_missed * report.size);
+            report.short_points = short_points.points.size();
+            if (missed_points) missed_points->insert(missed_points->end(), short_points.points.begin(), short_points.points.end());
         }
         report.stages.push_back(clock_optimize.finish(report.optimizer->termination));
         say("optimize: " + report.optimizer->termination + ", " + count_text(report.optimizer->after.inverted) + " inverted, min scaled Jacobian " +

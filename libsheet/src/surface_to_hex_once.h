@@ -11,7 +11,9 @@ namespace hexsheet::detail {
 /// The pipeline once, with the options as given; report.missed_triangles counts the triangles
 /// the solid of a uniform grid of its own misses by more than options.retry_missed cells, where
 /// sought (missed_parts_of_solid, after the repair and the islands' removal), and
-/// `missed_points`, if given, gets the centres of the cells to refine around for them.
+/// report.short_points the points of the surface more than that many cells outside the optimised
+/// mesh; `missed_points`, if given, gets the centres of the cells to refine around for the
+/// former, then the latter points themselves.
 Result<SurfaceToHexResult> surface_to_hex_once(const TriangleSurface& surface, const SurfaceToHexOptions& options,
                                                std::vector<Vec3>* missed_points = nullptr);
 

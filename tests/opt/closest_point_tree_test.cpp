@@ -44,6 +44,47 @@ TEST(ClosestOnTriangle, IsOnTheTriangleAndNoSampledPointOfItIsCloser) {
     }
 }
 
+// Slivers (twice the area down to 2e-12 of the longest edge squared: TriangleSurface treats down
+// to 1e-12 as a triangle): the answer lies on the triangle, i.e. within its width of its edges,
+// and is no farther than the edges' closest point and no nearer than that less the width (to
+// 1e-9 of the longest edge).
+TEST(ClosestOnTriangle, OnASliverStaysOnTheTriangle) {
+    std::mt19937_64 rng(12);
+    for (const double ratio : {1e-6, 1e-8, 1e-10, 1e-11, 2e-12}) {
+        for (int trial = 0; trial < 2000; ++trial) {
+            const Vec3 a = random_point(rng, 1.0), b = random_point(rng, 1.0);
+            const Vec3 ab = b - a;
+            // c near the segment: along it, then off it by ratio times its length.
+            std::uniform_real_distribution<double> along(-0.2, 1.2);
+            Vec3 side = cross(ab, random_point(rng, 1.0));
+            if (length(side) < 1e-6) continue;
+            side = side * (ratio * length(ab) / length(side));
+            const Vec3 c = a + along(rng) * ab + side;
+            const double longest = std::max({length(b - a), length(c - b), length(a - c)});
+            const double width = length(cross(b - a, c - a)) / longest;
+            // Half the points anywhere, half just over the sliver's face (where the face's
+            // barycentrics are computed).
+            std::uniform_real_distribution<double> unit(0.0, 1.0);
+            double u = unit(rng), v = unit(rng);
+            if (u + v > 1.0) u = 1.0 - u, v = 1.0 - v;
+            const Vec3 normal = cross(b - a, c - a);
+            const Vec3 p = trial % 2 == 0 ? random_point(rng, 2.0)
+                                          : a + u * (b - a) + v * (c - a) + normal * (unit(rng) * 1e-3 * longest / length(normal));
+            const Vec3 q = closest_on_triangle(p, a, b, c);
+            double to_edges = std::numeric_limits<double>::infinity(), q_to_edges = to_edges;
+            for (const auto& [u, v] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+                to_edges = std::min(to_edges, length(closest_on_segment(p, u, v) - p));
+                q_to_edges = std::min(q_to_edges, length(closest_on_segment(q, u, v) - q));
+            }
+            const double tolerance = width + 1e-9 * longest;
+            ASSERT_TRUE(std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) << "ratio " << ratio << ", trial " << trial;
+            ASSERT_LE(q_to_edges, tolerance) << "the answer is off the sliver: ratio " << ratio << ", trial " << trial;
+            ASSERT_LE(length(p - q), to_edges + 1e-9 * longest) << "ratio " << ratio << ", trial " << trial;
+            ASSERT_GE(length(p - q), to_edges - tolerance) << "ratio " << ratio << ", trial " << trial;
+        }
+    }
+}
+
 TEST(ClosestOnSegment, ClampsToTheEndsAndHandlesAPoint) {
     const Vec3 a{0, 0, 0}, b{2, 0, 0};
     EXPECT_EQ(closest_on_segment({1, 1, 0}, a, b), (Vec3{1, 0, 0}));
@@ -124,14 +165,22 @@ TEST(ClosestPointTree, EmptyTreeHasNoAnswerAndOneSegmentIsFound) {
     EXPECT_DOUBLE_EQ(hit.squared_distance, 25.0);
 }
 
-TEST(ClosestPointTree, ManyPrimitivesAtOnePointStillBuildAShallowTree) {
-    // Equal centres split by index: the depth stays logarithmic (the query's stack is bounded).
+TEST(ClosestPointTree, ManyCoincidentPrimitivesAreBuiltAndSearched) {
+    // Equal centres: the median split still halves them (by index), and the query does not open
+    // every box as close as the best (a smoke test: the time is not measured).
     std::vector<ClosestPointTree::Primitive> ps;
     for (int i = 0; i < 100000; ++i) ps.push_back({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, i, false});
     const ClosestPointTree tree(std::move(ps));
     const auto hit = tree.closest({0.25, 0.25, 2.0});
     EXPECT_DOUBLE_EQ(hit.squared_distance, 4.0);
     EXPECT_GE(hit.id, 0);
+}
+
+TEST(ClosestPointTree, AQueryWithANanCoordinateGetsAPrimitiveAndANanDistance) {
+    const ClosestPointTree tree({{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 3, false}, {{5, 0, 0}, {6, 0, 0}, {5, 1, 0}, 8, false}});
+    const auto hit = tree.closest({std::nan(""), 0.0, 0.0}, 8);
+    EXPECT_GE(hit.id, 0);
+    EXPECT_TRUE(std::isnan(hit.squared_distance));
 }
 
 }  // namespace

@@ -223,13 +223,13 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
 
 // mesh_with_border.off (open): the optimisation in the mean size leaves 2 hexes inverted at 3,000
 // hexes; the second run from the placed nodes, each hex judged in its own size, leaves none, and a
-// note says so. rotor_small was this case (47 to 51 hexes inverted) until the surface's sharp edges
+// note says so (on the uniform grid only: no refined retry). rotor_small was this case (47 to 51 hexes inverted) until the surface's sharp edges
 // were sampled for the coverage ties, then rotor (1 hex) until the closest points came from our
 // own tree (round-off moved its first run's nodes).
 TEST(RealOpenModel, MeshWithBorderIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
     const auto path = model("mesh_with_border.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto result = mesh_model(path, 3000);
+    auto result = mesh_model(path, 3000, 0.0);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     EXPECT_TRUE(check(result->mesh).ok());
     EXPECT_EQ(inverted_hexes(result->mesh), 0u);

@@ -592,6 +592,7 @@ TEST(SurfaceToHex, WhereTheUniformGridMissesPartsTheRefinedGridsMeshIsKeptWhenBe
     ASSERT_TRUE(static_cast<bool>(retried)) << retried.error().message;
     const SurfaceToHexReport& r = retried->report;
     EXPECT_GT(r.missed_triangles, 0u);
+    EXPECT_GT(r.short_points, 0u) << "the uniform mesh ends at the ball, short of the needle by more than 1.5 cells";
     EXPECT_GT(r.refined_cells, 0u) << "the refined run is the one kept";
     test::expect_valid(retried->mesh, "ball with a needle, retried on a refined grid");
     EXPECT_EQ(r.quality.inverted, 0u);
@@ -611,8 +612,38 @@ TEST(SurfaceToHex, WhereTheUniformGridMissesPartsTheRefinedGridsMeshIsKeptWhenBe
     auto plain = surface_to_hex(ball, options);
     ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
     EXPECT_EQ(plain->report.missed_triangles, 0u);
+    EXPECT_EQ(plain->report.short_points, 0u);
     EXPECT_EQ(plain->report.refined_cells, 0u);
     for (const StageReport& s : plain->report.stages) EXPECT_NE(s.name, "refined retry");
+}
+
+// The points the retry counts as short of the uniform grid's optimised mesh agree with how far
+// the mesh is from the surface: with the wall fill, the uniform grid's mesh holds the needle
+// about half a cell short of its tip. A reach below that finds points (and the retry's note
+// names them); one above it finds none.
+TEST(SurfaceToHex, TheRetryCountsThePointsOfTheSurfaceTheOptimisedMeshFallsShortOf) {
+    const TriangleSurface surface = surface_of(ball_with_a_needle());
+    SurfaceToHexOptions options;
+    options.size = 0.2;
+    options.threads = 1;
+    options.retry_missed = 0.0;
+    auto uniform = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
+    const double short_cells = uniform->report.fidelity.surface_to_mesh / uniform->report.size;
+    ASSERT_GT(short_cells, 0.3) << "the case needs a mesh that ends short of the needle's tip";
+    EXPECT_EQ(uniform->report.short_points, 0u);  // not sought
+    options.retry_missed = 0.8 * short_cells;
+    auto below = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(below)) << below.error().message;
+    EXPECT_GT(below->report.short_points, 0u);
+    bool named = false;
+    for (const std::string& note : below->report.notes) named = named || note.find("points of the surface lay more than") != std::string::npos;
+    EXPECT_TRUE(named);
+    // Vertices and triangle centres are no farther than the distance measured on the surface.
+    options.retry_missed = 1.25 * short_cells;
+    auto above = surface_to_hex(surface, options);
+    ASSERT_TRUE(static_cast<bool>(above)) << above.error().message;
+    EXPECT_EQ(above->report.short_points, 0u);
 }
 
 // A report with only what the keep rules read: inverted hexes, minimum scaled Jacobian, Hausdorff

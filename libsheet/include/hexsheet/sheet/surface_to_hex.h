@@ -56,14 +56,16 @@ struct SurfaceToHexOptions {
     /// docs/benchmarks.md.
     double refine_missed = 0.0;
     /// The grid is 3-refined, as with refine_thin, around the cells holding these points too (the
-    /// retry puts there the hexes a run on the uniform grid left inverted). Empty: not.
+    /// retry puts there the hexes a run on the uniform grid left inverted and the points of the
+    /// surface its mesh fell short of). Empty: not.
     std::vector<Vec3> refine_at;
     /// On a uniform grid of its own sizing (no background given, the inside kept, no refinement
     /// asked for): when the grid misses parts of the surface by more than this many cells
-    /// (mark_missed_parts, as refine_missed), or the mesh has hexes left inverted, the surface is
-    /// meshed a second time with refine_missed at this value and refine_at the inverted hexes'
-    /// centres, and that mesh is kept if it is better (missed_retry_is_better, with 0.3 as the
-    /// acceptable minimum). Where the uniform mesh is valid with a minimum of 0.3 or more and that
+    /// (mark_missed_parts, as refine_missed), or the optimised mesh falls short of points of the
+    /// surface by more than this many cells (a tip the optimisation let recede), or the mesh has
+    /// hexes left inverted, the surface is meshed a second time with refine_missed at this value
+    /// and refine_at those points and the inverted hexes' centres, and that mesh is kept if it is
+    /// better (missed_retry_is_better, with 0.3 as the acceptable minimum). Where the uniform mesh is valid with a minimum of 0.3 or more and that
     /// refined mesh has hexes at or below 0.3 (its grid is coarser, to keep the hex count, and can
     /// hold a part too thinly that the uniform grid held well), a third run refines around their
     /// centres too (when optimised), and is kept if better than the mesh kept so far.
@@ -208,9 +210,13 @@ struct SurfaceToHexReport {
     std::size_t refined_cells = 0;     ///< grid cells split into 27 at thin parts (refine_thin)
     std::size_t transition_cells = 0;  ///< grid cells graded around them
     /// Triangles the uniform grid's solid (repaired, its islands dropped) missed by more than
-    /// retry_missed cells (0 where not sought: missed_parts_of_solid); the report is of the run
-    /// kept, refined or not.
+    /// retry_missed cells (0 where not sought: missed_parts_of_solid); the uniform run's count,
+    /// whichever run is kept.
     std::size_t missed_triangles = 0;
+    /// Points of the surface (vertices and triangle centres) outside the uniform grid's optimised
+    /// mesh and more than retry_missed cells from it (0 where not sought); the uniform run's count,
+    /// whichever run is kept.
+    std::size_t short_points = 0;
     std::size_t crossed_hexes = 0;
     std::size_t inside_hexes = 0;    ///< after classification, before repair
     std::size_t gap_hexes = 0;       ///< hexes moved outside to open thin gaps and tunnels (open_gaps)
