@@ -249,10 +249,16 @@ ThinPartMarks boxes_around(const BackgroundGrid& grid, const TriangleSurface& su
                             stack.push_back(n);
                         }
             }
+            // A box one cube short of the grid's border reaches it: else the graded templates of
+            // that outermost layer would hold what of the surface lies there in coarse hexes
+            // (boeing at 30k: the ribs' tops, the bounding box's face, 0.66 of a cell short in
+            // them, where the refined cells below held the ribs).
             for (std::size_t a = 0; a < 3; ++a) {
                 const int n = a == 0 ? nx : a == 1 ? ny : nz;
                 box.lo[a] = std::max(box.lo[a] - margin, 0);
                 box.hi[a] = std::min(box.hi[a] + margin, n - 1);
+                if (box.lo[a] == 1) box.lo[a] = 0;
+                if (box.hi[a] == n - 2) box.hi[a] = n - 1;
             }
             boxes.push_back(box);
         }

@@ -370,7 +370,7 @@ TEST(ThinParts, GivenPointsAreRefinedAroundInABoxOfTheirOwn) {
     refinement.thin_cells = 0.0;
     refinement.missed_cells = 1.25;
     ASSERT_EQ(mark_parts_to_refine(g, surface, winding, refinement, 1).boxes, 0u) << "the case needs a ball with nothing to refine";
-    const Vec3 point{0.55, -0.25, 0.1};
+    const Vec3 point{0.35, -0.25, 0.1};
     refinement.points = {point};
     const ThinPartMarks m = mark_parts_to_refine(g, surface, winding, refinement, 1);
     EXPECT_EQ(m.boxes, 1u);
@@ -393,12 +393,40 @@ TEST(ThinParts, GivenPointsAreRefinedAroundInABoxOfTheirOwn) {
     EXPECT_EQ(mark_parts_to_refine(g, surface, winding, refinement, 1).boxes, 0u);
 }
 
+TEST(ThinParts, ABoxOneCellShortOfTheGridsBorderReachesIt) {
+    // Points whose boxes (their cell and one more on each side) would end one cell short of the
+    // grid's border along x, on either side: the box takes in that last layer too, so no graded
+    // layer holds the surface's far side there; the other axes keep their 3 cells.
+    const TriangleArrays model = cases::icosphere(3, 1.0);
+    const TriangleSurface surface = surface_of(model);
+    const WindingNumber winding(surface.points(), surface.triangles());
+    const BackgroundGrid g = grid_around(model, 0.2);
+    ThinRefinement refinement;
+    refinement.thin_cells = 0.0;
+    refinement.missed_cells = 1.25;
+    for (const double x : {0.55, -0.55}) {
+        const Vec3 point{x, -0.25, 0.1};
+        const int i = static_cast<int>(std::floor((point.x - g.lo.x) / g.size));
+        const bool high = x > 0.0;
+        ASSERT_EQ(high ? i + 1 : i - 1, high ? g.nx - 2 : 1) << "the case needs the box one cell short of the border";
+        refinement.points = {point};
+        const ThinPartMarks m = mark_parts_to_refine(g, surface, winding, refinement, 1);
+        ASSERT_EQ(m.box_list.size(), 1u);
+        const ThinBox& box = m.box_list.front();
+        EXPECT_EQ(box.lo[0], high ? i - 1 : 0);
+        EXPECT_EQ(box.hi[0], high ? g.nx - 1 : i + 1);
+        EXPECT_EQ(box.hi[1] - box.lo[1], 2);
+        EXPECT_EQ(box.hi[2] - box.lo[2], 2);
+        EXPECT_EQ(m.marked_cells, 36u);
+    }
+}
+
 TEST(SurfaceToHex, TheGridIsRefinedAroundGivenPoints) {
     const TriangleSurface surface = surface_of(cases::icosphere(3, 1.0));
     SurfaceToHexOptions options;
     options.size = 0.2;
     options.threads = 1;
-    options.refine_at = {Vec3{0.55, -0.25, 0.1}};
+    options.refine_at = {Vec3{0.35, -0.25, 0.1}};
     auto result = surface_to_hex(surface, options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     EXPECT_EQ(result->report.refined_cells, 27u);

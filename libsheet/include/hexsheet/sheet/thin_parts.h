@@ -43,7 +43,8 @@ struct ThinPartMarks {
 /// than about 145 degrees apart, so creases do not count). Degenerate triangles and centres
 /// outside the grid are skipped. Marks every node of the cells in boxes around them: groups of such
 /// cells within two cells of each other get their bounding box, merged until no cell touches two
-/// boxes, so the marks need no closure (refine_grid's templates take every cell as it is).
+/// boxes, so the marks need no closure (refine_grid's templates take every cell as it is). A box
+/// ending one cell short of the grid's border is taken to it, so no graded layer lies there.
 /// Precondition: thickness > 0. Cost: three closest-point queries per side per triangle at most,
 /// in parallel; the boxes, quadratic in their number.
 ThinPartMarks mark_thin_parts(const BackgroundGrid& grid, const TriangleSurface& surface, double thickness);
