@@ -359,16 +359,21 @@ TEST(ThinParts, WhatTheSolidMissesCountsTheCellsItDropped) {
     EXPECT_LT(lowest, 0.5) << "the cells to refine do not reach back into the solid";
 }
 
+// A ball the grid (cells of 0.2) holds well, and a refinement around the parts it misses and the
+// points given, with nothing thin sought.
+struct BallWithNothingToRefine {
+    TriangleArrays model = cases::icosphere(3, 1.0);
+    TriangleSurface surface = surface_of(model);
+    WindingNumber winding{surface.points(), surface.triangles()};
+    BackgroundGrid g = grid_around(model, 0.2);
+    ThinRefinement refinement{.thin_cells = 0.0, .budget = 0.0, .missed_cells = 1.25, .points = {}};
+};
+
 TEST(ThinParts, GivenPointsAreRefinedAroundInABoxOfTheirOwn) {
-    // A ball the grid holds well: nothing thin, nothing missed; a point given inside it gets the
-    // cells around its own cell refined, and only those.
-    const TriangleArrays model = cases::icosphere(3, 1.0);
-    const TriangleSurface surface = surface_of(model);
-    const WindingNumber winding(surface.points(), surface.triangles());
-    const BackgroundGrid g = grid_around(model, 0.2);
-    ThinRefinement refinement;
-    refinement.thin_cells = 0.0;
-    refinement.missed_cells = 1.25;
+    // Nothing thin, nothing missed; a point given inside the ball gets the cells around its own
+    // cell refined, and only those.
+    BallWithNothingToRefine ball;
+    auto& [model, surface, winding, g, refinement] = ball;
     ASSERT_EQ(mark_parts_to_refine(g, surface, winding, refinement, 1).boxes, 0u) << "the case needs a ball with nothing to refine";
     const Vec3 point{0.35, -0.25, 0.1};
     refinement.points = {point};
@@ -397,13 +402,8 @@ TEST(ThinParts, ABoxOneCellShortOfTheGridsBorderReachesIt) {
     // Points whose boxes (their cell and one more on each side) would end one cell short of the
     // grid's border along x, on either side: the box takes in that last layer too, so no graded
     // layer holds the surface's far side there; the other axes keep their 3 cells.
-    const TriangleArrays model = cases::icosphere(3, 1.0);
-    const TriangleSurface surface = surface_of(model);
-    const WindingNumber winding(surface.points(), surface.triangles());
-    const BackgroundGrid g = grid_around(model, 0.2);
-    ThinRefinement refinement;
-    refinement.thin_cells = 0.0;
-    refinement.missed_cells = 1.25;
+    BallWithNothingToRefine ball;
+    auto& [model, surface, winding, g, refinement] = ball;
     for (const double x : {0.55, -0.55}) {
         const Vec3 point{x, -0.25, 0.1};
         const int i = static_cast<int>(std::floor((point.x - g.lo.x) / g.size));
