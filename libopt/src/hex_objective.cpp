@@ -29,11 +29,34 @@ HexObjective::HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::ve
                            const std::vector<std::array<double, 9>>& targets, int threads, bool own_size)
     : cells_(std::move(cells)), movable_(std::move(movable)), mesh_(mesh), threads_(threads) {
     arena_ = std::make_unique<tbb::task_arena>(threads_ > 0 ? threads_ : tbb::this_task_arena::max_concurrency());
-    chunks_.resize(static_cast<std::size_t>(arena_->max_concurrency()));
     positions_.resize(mesh.vertex_slots());
     for (Vertex v : mesh.vertices()) positions_[static_cast<std::size_t>(v.idx())] = mesh.position(v);
     variable_of_.assign(mesh.vertex_slots(), -1);
     for (std::size_t i = 0; i < movable_.size(); ++i) variable_of_[static_cast<std::size_t>(movable_[i].idx())] = static_cast<std::int32_t>(i);
+    // The blocks, and each one's variables in the order its cells first touch them.
+    const std::size_t blocks = std::max<std::size_t>(1, (cells_.size() + cells_per_block - 1) / cells_per_block);
+    chunks_.resize(blocks);
+    block_variables_.resize(blocks);
+    corner_local_.assign(8 * cells_.size(), -1);
+    std::vector<std::int32_t> local_of(movable_.size(), -1);
+    for (std::size_t b = 0; b < blocks; ++b) {
+        std::vector<std::int32_t>& vars = block_variables_[b];
+        const std::size_t first = b * cells_per_block, last = std::min(cells_.size(), first + cells_per_block);
+        for (std::size_t ci = first; ci < last; ++ci) {
+            const auto& cv = mesh.cell_vertices(cells_[ci]);
+            for (std::size_t k = 0; k < 8; ++k) {
+                const std::int32_t var = variable_of_[static_cast<std::size_t>(cv[k].idx())];
+                if (var < 0) continue;
+                std::int32_t& local = local_of[static_cast<std::size_t>(var)];
+                if (local < 0) {
+                    local = static_cast<std::int32_t>(vars.size());
+                    vars.push_back(var);
+                }
+                corner_local_[8 * ci + k] = local;
+            }
+        }
+        for (std::int32_t var : vars) local_of[static_cast<std::size_t>(var)] = -1;
+    }
     double edge_sum = 0.0;
     std::size_t edge_count = 0;
     for (Cell c : cells_) {
@@ -140,26 +163,16 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
         positions_[static_cast<std::size_t>(movable_[i].idx())] = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} * length_scale_;
     const std::size_t n = variable_count();
     const double inv_scale = 1.0 / length_scale_;
-    // One fixed, contiguous block of cells per accumulator, summed in block order: the result is
-    // the same on every run (for a given thread count), whichever thread runs which block.
+    // Fixed, contiguous blocks of cells_per_block cells, each summed into its own accumulator
+    // and the accumulators added in block order: the result is the same on every run and for
+    // every thread count, whichever thread runs which block.
     const std::size_t blocks = chunks_.size();
-    for (Accumulator& a : chunks_) {
-        a.sum = 0.0;
-        a.min_det = std::numeric_limits<double>::infinity();
-        a.nonpositive = 0;
-    }
-    for (std::size_t b = 1; b < blocks && gradient; ++b) {
-        Accumulator& a = chunks_[b];
-        if (a.gradient.size() != n) a.gradient.assign(n, 0.0);
-        else std::fill(a.gradient.begin(), a.gradient.end(), 0.0);
-    }
-    // Block 0 accumulates straight into the caller's gradient: one buffer fewer.
-    if (gradient) std::fill(gradient, gradient + n, 0.0);
     auto body = [&](std::size_t block) {
         Accumulator& acc = chunks_[block];
-        double* block_gradient = block == 0 ? gradient : acc.gradient.data();
-        const std::size_t first = cells_.size() * block / blocks;
-        const std::size_t last = cells_.size() * (block + 1) / blocks;
+        if (gradient) acc.gradient.assign(3 * block_variables_[block].size(), 0.0);
+        double* block_gradient = acc.gradient.data();
+        const std::size_t first = block * cells_per_block;
+        const std::size_t last = std::min(cells_.size(), first + cells_per_block);
         // Locals in the loop, written to the accumulator once at the end.
         double sum = 0.0;
         double min_det = std::numeric_limits<double>::infinity();
@@ -218,13 +231,13 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
                 }
             }
             if (gradient) {
-                for (int k = 0; k < 8; ++k) {
-                    const std::int32_t var = variable_of_[static_cast<std::size_t>(cv[static_cast<std::size_t>(k)].idx())];
-                    if (var < 0) continue;
-                    double* out = block_gradient + 3 * static_cast<std::size_t>(var);
-                    out[0] += g[static_cast<std::size_t>(k)].x;
-                    out[1] += g[static_cast<std::size_t>(k)].y;
-                    out[2] += g[static_cast<std::size_t>(k)].z;
+                for (std::size_t k = 0; k < 8; ++k) {
+                    const std::int32_t local = corner_local_[8 * ci + k];
+                    if (local < 0) continue;
+                    double* out = block_gradient + 3 * static_cast<std::size_t>(local);
+                    out[0] += g[k].x;
+                    out[1] += g[k].y;
+                    out[2] += g[k].z;
                 }
             }
         }
@@ -237,13 +250,20 @@ double HexObjective::evaluate(const double* x, double* gradient, const TermSetti
     double sum = 0.0;
     EvaluationStats s;
     s.min_det = std::numeric_limits<double>::infinity();
+    if (gradient) std::fill(gradient, gradient + n, 0.0);
     for (std::size_t b = 0; b < blocks; ++b) {
         const Accumulator& a = chunks_[b];
         sum += a.sum;
         s.min_det = std::min(s.min_det, a.min_det);
         s.nonpositive += a.nonpositive;
-        if (gradient && b > 0)
-            for (std::size_t i = 0; i < n; ++i) gradient[i] += a.gradient[i];
+        if (!gradient) continue;
+        const std::vector<std::int32_t>& vars = block_variables_[b];
+        for (std::size_t j = 0; j < vars.size(); ++j) {
+            double* out = gradient + 3 * static_cast<std::size_t>(vars[j]);
+            out[0] += a.gradient[3 * j];
+            out[1] += a.gradient[3 * j + 1];
+            out[2] += a.gradient[3 * j + 2];
+        }
     }
     // The springs: weight (|x - a| - r)^2 each beyond the free radius r, nothing within it
     // (variables are in units of the length scale). The gradient is continuous at |x - a| = r.

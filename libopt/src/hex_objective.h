@@ -41,10 +41,15 @@ inline constexpr double own_size_floor = 0.01;
 
 class HexObjective {
 public:
+    /// Cells per block of the evaluation: the unit of parallel work and of the fixed summation
+    /// order.
+    static constexpr std::size_t cells_per_block = 4096;
+
     /// `cells`: the hexes whose terms are summed. `movable`: the vertices that are variables, in
     /// variable order (3 coordinates each). Vertices of `cells` not in `movable` are constants at
     /// their current mesh positions. `targets` as in OptimizeOptions (empty or one per cell slot).
-    /// `own_size`: each hex is judged in its own size (OptimizeOptions::own_size).
+    /// `own_size`: each hex is judged in its own size (OptimizeOptions::own_size). `threads`
+    /// sets how many threads evaluate; the results do not depend on it.
     HexObjective(const HexMesh& mesh, std::vector<Cell> cells, std::vector<Vertex> movable,
                  const std::vector<std::array<double, 9>>& targets, int threads, bool own_size = false);
 
@@ -117,10 +122,15 @@ private:
     std::vector<PlaneTie> ties_;         // points in variable units, area as the tie's weight
     double tie_tolerance_ = 0.0;         // in length scales
     double tie_reach_ = std::numeric_limits<double>::infinity();  // in length scales
-    // A task arena of the requested size, built once, and one accumulator per block of cells
-    // (its gradient buffer allocated by the first evaluation with a gradient, then reused).
+    // A task arena of the requested size, built once. The cells are cut into blocks of
+    // cells_per_block, whatever the thread count, so the sums (and the mesh an optimiser makes)
+    // are the same on every machine. Each block sums its gradient over the variables its cells
+    // touch (block_variables_, in first-touch order), which corner_local_ indexes per cell corner
+    // (-1: a constant vertex); the buffer is allocated by the first evaluation with a gradient.
     std::unique_ptr<tbb::task_arena> arena_;
     mutable std::vector<Accumulator> chunks_;  // one per block of cells (see evaluate)
+    std::vector<std::vector<std::int32_t>> block_variables_;
+    std::vector<std::int32_t> corner_local_;  // 8 per cell
 };
 
 }  // namespace hexsheet::opt_detail
