@@ -1,6 +1,7 @@
 // The objective the solvers minimise: the mean over a set of hexes of their 9 Jacobian terms,
-// as a function of the positions of the movable vertices. Threaded (TBB), allocation-free per
-// evaluation after construction.
+// as a function of the positions of the movable vertices. Threaded (TBB) over fixed blocks of
+// cells, so the result does not depend on the thread count; allocation-free per evaluation after
+// the first evaluation with a gradient.
 #pragma once
 
 #include <tbb/task_arena.h>
@@ -124,7 +125,8 @@ private:
     double tie_reach_ = std::numeric_limits<double>::infinity();  // in length scales
     // A task arena of the requested size, built once. The cells are cut into blocks of
     // cells_per_block, whatever the thread count, so the sums (and the mesh an optimiser makes)
-    // are the same on every machine. Each block sums its gradient over the variables its cells
+    // are the same for every thread count, with the same build. Fewer cells than that make one
+    // block, evaluated on one thread; n blocks use at most n threads. Each block sums its gradient over the variables its cells
     // touch (block_variables_, in first-touch order), which corner_local_ indexes per cell corner
     // (-1: a constant vertex); the buffer is allocated by the first evaluation with a gradient.
     std::unique_ptr<tbb::task_arena> arena_;

@@ -70,8 +70,9 @@ struct OptimizeOptions {
     double function_tolerance = 1e-9;
     /// Wall-clock limit for the whole run, seconds (0: none).
     double time_limit_seconds = 0.0;
-    /// Threads for evaluation and Ceres (0: all hardware threads). With L-BFGS the result is the
-    /// same for every thread count (the objective sums in fixed blocks of cells).
+    /// Threads for evaluation and Ceres (0: all hardware threads). With L-BFGS and no time limit
+    /// the result is the same for every thread count (the objective sums in fixed blocks of
+    /// cells); a time limit stops where the machine's speed puts the solver.
     int threads = 0;
     /// Local (spot) mode: when > 0, only hexes whose scaled Jacobian is below this, and `rings`
     /// layers of hexes around them, have their vertices moved. 0 (and no local_cells) optimises
