@@ -221,15 +221,22 @@ TEST(RealOpenModel, MannequinDevilIsMeshedAcrossItsHole) {
     EXPECT_GT(result->report.hole_nodes, 0u);
 }
 
-// mesh_with_border.off (open): the optimisation in the mean size leaves 2 hexes inverted at 3,000
-// hexes; the second run from the placed nodes, each hex judged in its own size, leaves none, and a
-// note says so (on the uniform grid only: no refined retry). rotor_small was this case (47 to 51 hexes inverted) until the surface's sharp edges
-// were sampled for the coverage ties, then rotor (1 hex) until the closest points came from our
-// own tree (round-off moved its first run's nodes).
-TEST(RealOpenModel, MeshWithBorderIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
-    const auto path = model("mesh_with_border.off");
+// The second run from the placed nodes, each hex judged in its own size, where the first run
+// leaves hexes inverted. The untangling in own size of the hexes the release leaves inverted
+// (SurfaceToHexOptions::untangle_in_own_size) now mends every real case this test has had
+// (rotor_small, rotor, mesh_with_border, each until round-off moved it), so it is turned off here:
+// rotor_small at 3,000 hexes, uniform grid, then leaves 26 hexes inverted judged in the mean size
+// and none in own size, and a note says so.
+TEST(RealModel, RotorSmallIsUntangledOnceEachHexIsJudgedInItsOwnSize) {
+    const auto path = model("rotor_small.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto result = mesh_model(path, 3000, 0.0);
+    auto surface = TriangleSurface::read(path.string());
+    ASSERT_TRUE(static_cast<bool>(surface)) << surface.error().message;
+    SurfaceToHexOptions options;
+    options.target_hexes = 3000;
+    options.retry_missed = 0.0;
+    options.untangle_in_own_size = false;
+    auto result = surface_to_hex(*surface, options);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     EXPECT_TRUE(check(result->mesh).ok());
     EXPECT_EQ(inverted_hexes(result->mesh), 0u);
