@@ -126,9 +126,10 @@ private:
     // A task arena of the requested size, built once. The cells are cut into blocks of
     // cells_per_block, whatever the thread count, so the sums (and the mesh an optimiser makes)
     // are the same for every thread count, with the same build. Fewer cells than that make one
-    // block, evaluated on one thread; n blocks use at most n threads. Each block sums its gradient over the variables its cells
-    // touch (block_variables_, in first-touch order), which corner_local_ indexes per cell corner
-    // (-1: a constant vertex); the buffer is allocated by the first evaluation with a gradient.
+    // block, evaluated on one thread; n blocks use at most n threads. Each block sums its
+    // gradient over the variables its cells touch (block_variables_, in first-touch order),
+    // which corner_local_ indexes per cell corner (-1: a constant vertex); the buffer is
+    // allocated by the first evaluation with a gradient.
     std::unique_ptr<tbb::task_arena> arena_;
     mutable std::vector<Accumulator> chunks_;  // one per block of cells (see evaluate)
     std::vector<std::vector<std::int32_t>> block_variables_;
