@@ -137,7 +137,7 @@ void register_mesh(CLI::App& app) {
              no_own_size_retry = !defaults.retry_in_own_size, no_own_size_untangle = !defaults.untangle_in_own_size;
         std::size_t cells = defaults.target_hexes;
         int iterations = defaults.optimizer.max_iterations, threads = defaults.threads, untangle_rounds = defaults.max_untangle_rounds,
-            polish = defaults.optimizer.polish_iterations;
+            polish = defaults.optimizer.polish_iterations, lift = defaults.optimizer.lift_rounds;
         bool json = false, no_optimize = !defaults.optimize, no_self_intersection = !defaults.check_self_intersections,
              no_volume_correction = !defaults.correct_volume;
         WriteOptions write;
@@ -176,6 +176,10 @@ void register_mesh(CLI::App& app) {
         ->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
     command->add_option("--polish", options->polish, "Iterations of the scaled-Jacobian polish (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    command->add_option("--lift", options->lift,
+                        "Sweeps of the last phase of each optimisation: interior vertices moved one at a time to raise the minimum scaled Jacobian of the hexes below 0.5 around them (0: none)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--untangle-rounds", options->untangle_rounds,
@@ -304,6 +308,7 @@ void register_mesh(CLI::App& app) {
         so.optimizer.max_iterations = options->iterations;
         so.max_untangle_rounds = options->untangle_rounds;
         so.optimizer.polish_iterations = options->polish;
+        so.optimizer.lift_rounds = options->lift;
         so.optimizer.time_limit_seconds = options->time_limit;
         so.optimizer.progress = !global_options().quiet;
         so.optimizer.own_size = options->own_size;

@@ -190,7 +190,7 @@ void register_optimize(CLI::App& app) {
         BoundaryOptions boundary;
         SolverOptions solver;
         double threshold = 0.0;
-        int rings = 2, iterations = 400, polish = 50;
+        int rings = 2, iterations = 400, polish = 50, lift = OptimizeOptions{}.lift_rounds;
         bool json = false;
         WriteOptions write;
     };
@@ -208,6 +208,10 @@ void register_optimize(CLI::App& app) {
     command->add_option("--rings", options->rings, "Layers of hexes around the bad ones in local mode")->check(CLI::NonNegativeNumber)->capture_default_str();
     command->add_option("--iterations", options->iterations, "Solver iterations of the shape phase")->check(CLI::PositiveNumber)->capture_default_str();
     command->add_option("--polish", options->polish, "Iterations of the scaled-Jacobian polish (0: none)")->check(CLI::NonNegativeNumber)->capture_default_str();
+    command->add_option("--lift", options->lift,
+                        "Sweeps of the last phase: interior vertices moved one at a time to raise the minimum scaled Jacobian of the hexes below 0.5 around them (0: none)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     command->add_flag("--json", options->json, "Print a JSON summary");
     add_write_options(*command, options->write);
     command->callback([options]() {
@@ -220,6 +224,7 @@ void register_optimize(CLI::App& app) {
         oo.rings = options->rings;
         oo.max_iterations = options->iterations;
         oo.polish_iterations = options->polish;
+        oo.lift_rounds = options->lift;
         run_optimizer("optimize", "optimising", " (" + options->objective + ")", options->input, options->output, options->boundary, oo,
                       options->write, options->json);
     });

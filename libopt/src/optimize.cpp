@@ -16,6 +16,7 @@
 #include "hex_objective.h"
 #include "hexsheet/hex/quality_hex.h"
 #include "hexsheet/opt/smooth.h"
+#include "max_min_pass.h"
 #include "solvers.h"
 
 namespace hexsheet {
@@ -219,7 +220,16 @@ public:
         const State& final_state = result();
         if (*final_state.x == *input.x && x != *input.x) termination = "kept input";
         objective.write_back(*final_state.x, mesh_);
-        const double shape_after = objective.evaluate(final_state.x->data(), nullptr, shape_terms, &stats);
+        if (shape_phase && options_.lift_rounds > 0 && final_state.inverted == 0 && !out_of_time()) {
+            const auto t0 = Clock::now();
+            const opt_detail::MaxMinResult lifted =
+                opt_detail::lift_worst_hexes(mesh_, constraints_, objective.movable(), options_.lift_threshold, options_.lift_rounds);
+            summary_.shape_seconds += seconds_since(t0);
+            if (options_.progress && lifted.moves > 0)
+                std::fprintf(stderr, "  lift: %zu moves of %zu vertices of the hexes below %.3g\n", lifted.moves, lifted.vertices, options_.lift_threshold);
+        }
+        const std::vector<double> final_x = objective.variables_of(mesh_);
+        const double shape_after = objective.evaluate(final_x.data(), nullptr, shape_terms, &stats);
         summary_.objective_after = stats.nonpositive == 0 ? shape_after : std::numeric_limits<double>::quiet_NaN();
         summary_.after = measure_hex_quality(mesh_);
         summary_.still_inverted = inverted_cells(mesh_);

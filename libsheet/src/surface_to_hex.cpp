@@ -641,15 +641,19 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                                "(the mesh closes the holes where the generalised winding number does)");
         say("place: " + count_text(over_holes.size()) + " nodes over holes wider than a cell left off the surface");
     }
-    {
-        // Jacobi Laplacian of every node off the surface, the surface nodes held: 20 sweeps take
-        // most of the fresh sheets' inverted hexes out (1,970 -> 151 on femur.off at 30k hexes).
-        const int sweeps = 20;
+    // Every node off the surface free, the boundary and the material interface held.
+    auto hold_surface_nodes = [&]() {
         ConstraintOptions hold;
         hold.boundary = BoundaryMode::fixed;
         hold.fixed = interface_nodes;
         hold.fixed_property.clear();
-        auto constraints = make_constraints(mesh, hold);
+        return make_constraints(mesh, hold);
+    };
+    {
+        // Jacobi Laplacian of every node off the surface, the surface nodes held: 20 sweeps take
+        // most of the fresh sheets' inverted hexes out (1,970 -> 151 on femur.off at 30k hexes).
+        const int sweeps = 20;
+        auto constraints = hold_surface_nodes();
         if (!constraints) return constraints.error();
         SmoothOptions so;
         so.method = SmoothMethod::laplacian;
@@ -713,6 +717,9 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
             optimizer.max_untangle_rounds = std::min(optimizer.max_untangle_rounds, options.max_untangle_rounds);
             optimizer.threads = options.threads;
             optimizer.progress = optimizer.progress || static_cast<bool>(options.progress);
+            // The lift runs once, after the volume stage (each run's shape phase would undo part of
+            // what an earlier run's lift did, and the volume correction's moves cost some of it).
+            optimizer.lift_rounds = 0;
             // On a refined grid the hexes differ in size by design (a third of a cell, and less in the
             // sheets over them): each is judged in its own size, or the untangling's regularisation,
             // set in the mean edge length, lets clusters of small hexes collapse (docs/benchmarks.md).
@@ -1002,6 +1009,20 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
                                               : "not applied";
         report.stages.push_back(clock_volume.finish(detail));
         say("volume: " + detail);
+    }
+
+    // --- lift ---
+    // Last, the worst hexes are lifted by moving the nodes off the surface one at a time: the
+    // boundary stays, and with it the volume and every distance to the surface.
+    if (options.optimize && options.optimizer.lift_rounds > 0 && report.optimizer && report.optimizer->after.inverted == 0) {
+        detail::StageClock clock_lift("lift");
+        auto constraints = hold_surface_nodes();
+        if (!constraints) return constraints.error();
+        const LiftSummary lifted = lift_worst_hexes(mesh, *constraints, options.optimizer.lift_threshold, options.optimizer.lift_rounds);
+        const std::string detail = count_text(lifted.vertices) + " inner nodes of the hexes below " + std::to_string(options.optimizer.lift_threshold) +
+                                   " moved: min scaled Jacobian " + std::to_string(lifted.min_before) + " -> " + std::to_string(lifted.min_after);
+        report.stages.push_back(clock_lift.finish(detail));
+        say("lift: " + detail);
     }
 
     // --- measure ---

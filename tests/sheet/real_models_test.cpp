@@ -25,12 +25,14 @@ std::filesystem::path model(const std::string& name) {
 }
 
 // The pipeline with its defaults at `hexes` hexes on the surface in `path`.
-Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed) {
+Result<SurfaceToHexResult> mesh_model(const std::filesystem::path& path, std::size_t hexes, double retry_missed = SurfaceToHexOptions{}.retry_missed,
+                                      int lift_rounds = OptimizeOptions{}.lift_rounds) {
     auto surface = TriangleSurface::read(path.string());
     if (!surface) return surface.error();
     SurfaceToHexOptions options;
     options.target_hexes = hexes;
     options.retry_missed = retry_missed;
+    options.optimizer.lift_rounds = lift_rounds;
     return surface_to_hex(*surface, options);
 }
 
@@ -91,15 +93,18 @@ INSTANTIATE_TEST_SUITE_P(Cgal, RealModel, ::testing::Values(Case{"knot.off", 600
 // too thinly (minimum 0.261, 1.94 %); refined again around those hexes too, it gives the mesh
 // kept (0.401, 2.13 %). Without the third run the uniform mesh would be kept. (Before the wall
 // fill: 831 triangles missed, 0.334 / 2.63 %, 0.121 / 3.21 %, and 0.397 / 1.78 % kept.)
+// Without the lift: with it (the default) the refined mesh's poor hexes come up to 0.394, and that
+// mesh (1.60 %) is kept after two runs.
 TEST(RealModelRetry, CamelIsRefinedAgainWhereTheRefinedGridLeftPoorHexes) {
     const auto path = model("camel.off");
     if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent: run scripts/fetch-data.sh";
-    auto uniform = mesh_model(path, 10000, 0.0);
+    constexpr int no_lift = 0;
+    auto uniform = mesh_model(path, 10000, 0.0, no_lift);
     ASSERT_TRUE(static_cast<bool>(uniform)) << uniform.error().message;
     // The third run is made only where the uniform mesh is acceptable.
     ASSERT_EQ(uniform->report.quality.inverted, 0u);
     ASSERT_GE(uniform->report.quality.min_scaled_jacobian, 0.3) << "the case needs an acceptable uniform mesh";
-    auto result = mesh_model(path, 10000);
+    auto result = mesh_model(path, 10000, SurfaceToHexOptions{}.retry_missed, no_lift);
     ASSERT_TRUE(static_cast<bool>(result)) << result.error().message;
     const SurfaceToHexReport& r = result->report;
     ASSERT_FALSE(r.notes.empty());

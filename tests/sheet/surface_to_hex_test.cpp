@@ -117,7 +117,7 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     ASSERT_TRUE(material.has_value());
     for (Cell c : mesh.cells()) EXPECT_EQ((*material)[c], 1);
     ASSERT_TRUE((mesh.find_property<Cell, double>("scaled_jacobian").has_value()));
-    const std::vector<std::string> stages = {"diagnose", "grid", "classify", "repair", "sheets", "place", "optimize", "measure"};
+    const std::vector<std::string> stages = {"diagnose", "grid", "classify", "repair", "sheets", "place", "optimize", "lift", "measure"};
     // Without the volume correction the faces are chords of the sphere: the mesh is smaller.
     EXPECT_LT(result->report.fidelity.volume_change, 0.0);
     ASSERT_EQ(result->report.stages.size(), stages.size());
@@ -207,7 +207,8 @@ TEST(SurfaceToHex, VolumeCorrectionKeepsTheVolumeWithinTheChordGap) {
             EXPECT_NEAR(length(result->mesh.position(v)), 1.0, band) << "vertex " << v.idx();
         }
     EXPECT_EQ(result->report.stages.back().name, "measure");
-    EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "volume");
+    EXPECT_EQ(result->report.stages[result->report.stages.size() - 2].name, "lift");
+    EXPECT_EQ(result->report.stages[result->report.stages.size() - 3].name, "volume");
 }
 
 // A prism 2 long whose cross-section is a triangle of base 1 and apex angle 40 degrees: one ridge

@@ -63,6 +63,13 @@ struct OptimizeOptions {
     /// the minimum scaled Jacobian does not drop. 0 disables; ignored when objective is already
     /// scaled_jacobian.
     int polish_iterations = 50;
+    /// After the polish, when no hex is inverted: sweeps of a vertex-by-vertex search that moves
+    /// one vertex at a time to raise the minimum scaled Jacobian of the hexes around it (a compass
+    /// search, each move kept only if that minimum rises), over the vertices of the hexes below
+    /// `lift_threshold`. The smooth objectives weigh a poor hex as one term among many; this lifts
+    /// the worst ones directly, and never lowers the mesh's minimum. 0 disables.
+    int lift_rounds = 10;
+    double lift_threshold = 0.5;
     /// Outer rounds of the untangling schedule (each a short solve with a smaller eps).
     int max_untangle_rounds = 60;
     /// Stop the shape phase when the relative decrease of the objective over an iteration is below
@@ -145,11 +152,29 @@ Result<OptimizeSummary> untangle(HexMesh& mesh, const VertexConstraints& constra
 /// beats the input), the untangling schedule (only if a term determinant is not positive), the
 /// shape objective, the whole-mesh polish with the inverse scaled Jacobian to the power 1.5 (kept
 /// if the minimum scaled Jacobian does not drop) and a spot polish of the worst 1 % of the hexes
-/// with its square (kept if it lifts the minimum at a cost of at most 0.1 % of the mean).
+/// with its square (kept if it lifts the minimum at a cost of at most 0.1 % of the mean), and the
+/// vertex-by-vertex lift of the hexes below OptimizeOptions::lift_threshold.
 /// The result is the last phase result that has the fewest inverted hexes seen and is no worse
 /// than the input (fewer inverted hexes, or as many and a minimum scaled Jacobian at least the
 /// input's); if no phase gives one, the best state seen. So it is never worse than the input and
 /// never holds NaN. Cost: O(iterations x cells), memory O(vertices) with L-BFGS.
 Result<OptimizeSummary> optimize(HexMesh& mesh, const VertexConstraints& constraints, const OptimizeOptions& options = {});
+
+/// What lift_worst_hexes did.
+struct LiftSummary {
+    std::size_t moves = 0;     ///< accepted vertex moves
+    std::size_t vertices = 0;  ///< distinct vertices moved
+    double min_before = 0.0;   ///< minimum scaled Jacobian of the mesh before and after
+    double min_after = 0.0;
+    double seconds = 0.0;
+};
+
+/// The last phase of optimize() on its own (OptimizeOptions::lift_rounds): moves free vertices
+/// one at a time, each to raise the minimum scaled Jacobian of its hexes, over the vertices of
+/// the hexes below `threshold`, for up to `rounds` sweeps. Vertices on the surface or a curve,
+/// fixed ones and free ones kept covering the surface stay where they are, so the boundary (and
+/// every distance to the surface) is unchanged; the mesh's minimum never drops. For a pipeline
+/// that optimises in several runs, once at the end.
+LiftSummary lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraints, double threshold = 0.5, int rounds = 10);
 
 }  // namespace hexsheet
