@@ -1014,7 +1014,10 @@ Result<SurfaceToHexResult> detail::surface_to_hex_once(const TriangleSurface& in
     // --- lift ---
     // Last, the worst hexes are lifted by moving the nodes off the surface one at a time: the
     // boundary stays, and with it the volume and every distance to the surface.
-    if (options.optimize && options.optimizer.lift_rounds > 0 && report.optimizer && report.optimizer->after.inverted == 0) {
+    const double lift_limit = options.optimizer.time_limit_seconds;
+    if (options.optimize && options.optimizer.lift_rounds > 0 && report.optimizer && lift_limit > 0.0 && report.optimizer->total_seconds >= lift_limit) {
+        report.notes.push_back("the optimiser's time limit was spent, so the worst hexes were not lifted");
+    } else if (options.optimize && options.optimizer.lift_rounds > 0 && report.optimizer && report.optimizer->after.inverted == 0) {
         detail::StageClock clock_lift("lift");
         auto constraints = hold_surface_nodes();
         if (!constraints) return constraints.error();

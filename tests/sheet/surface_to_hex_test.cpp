@@ -8,6 +8,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <string>
 
 #include "hexsheet/hex/check.h"
 #include "hexsheet/hex/quality_hex.h"
@@ -122,6 +123,52 @@ TEST(SurfaceToHex, SphereIsMeshedValidWithTheVolumeAndTheNodesOnTheSurface) {
     EXPECT_LT(result->report.fidelity.volume_change, 0.0);
     ASSERT_EQ(result->report.stages.size(), stages.size());
     for (std::size_t i = 0; i < stages.size(); ++i) EXPECT_EQ(result->report.stages[i].name, stages[i]);
+}
+
+// The lift moves only nodes off the surface: the same run without it has the same boundary to
+// the last bit (so the same volume and Hausdorff distance) and a minimum no higher. Not once the
+// optimiser's time limit is spent.
+TEST(SurfaceToHex, TheLiftRaisesTheMinimumAndLeavesTheBoundary) {
+    const TriangleSurface sphere = surface_of(cases::icosphere(5, 1.0));
+    SurfaceToHexOptions options;
+    options.target_hexes = 4000;
+    options.threads = 1;
+    options.optimizer.lift_threshold = 0.9;  // above the sphere's minimum (0.70), so there is work
+    auto lifted = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(lifted)) << lifted.error().message;
+    options.optimizer.lift_rounds = 0;
+    auto plain = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(plain)) << plain.error().message;
+    const HexMesh& a = lifted->mesh;
+    const HexMesh& b = plain->mesh;
+    ASSERT_EQ(a.vertex_count(), b.vertex_count());
+    ASSERT_EQ(a.cell_count(), b.cell_count());
+    std::size_t moved = 0;
+    for (Vertex v : a.vertices()) {
+        if (a.is_boundary(v)) {
+            EXPECT_EQ(a.position(v), b.position(v)) << "boundary vertex " << v.idx();
+        } else {
+            moved += !(a.position(v) == b.position(v));
+        }
+    }
+    EXPECT_GT(moved, 0u);
+    EXPECT_GT(lifted->report.quality.min_scaled_jacobian, plain->report.quality.min_scaled_jacobian);
+    EXPECT_EQ(lifted->report.fidelity.hausdorff, plain->report.fidelity.hausdorff);
+    // The mesh's volume sums its hexes', so inner nodes move it by round-off only.
+    EXPECT_NEAR(lifted->report.fidelity.volume_change, plain->report.fidelity.volume_change, 1e-12);
+    const auto has_stage = [](const SurfaceToHexReport& r, const std::string& name) {
+        return std::any_of(r.stages.begin(), r.stages.end(), [&](const StageReport& s) { return s.name == name; });
+    };
+    EXPECT_TRUE(has_stage(lifted->report, "lift"));
+    EXPECT_FALSE(has_stage(plain->report, "lift"));
+
+    options.optimizer.lift_rounds = 10;
+    options.optimizer.time_limit_seconds = 1e-9;
+    auto spent = surface_to_hex(sphere, options);
+    ASSERT_TRUE(static_cast<bool>(spent)) << spent.error().message;
+    EXPECT_FALSE(has_stage(spent->report, "lift"));
+    const auto& notes = spent->report.notes;
+    EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& n) { return n.find("not lifted") != std::string::npos; }));
 }
 
 TEST(SurfaceToHex, QualityFloorLetsTheNodesOfThePoorHexesOffTheSurface) {

@@ -151,7 +151,10 @@ struct SurfaceToHexOptions {
     /// shape phase is 60 iterations: the scaled-Jacobian polish that follows sets the minimum, and
     /// on hand.off and knot.off at 30k hexes 400 iterations gained 0.006 and 0.002 of it for 4-5x
     /// the time. Its `own_size` is turned on where the grid is refined (refine_thin): a graded
-    /// mesh's hexes differ in size by design.
+    /// mesh's hexes differ in size by design. Its lift (`lift_rounds`, `lift_threshold`) runs
+    /// once, as the stage "lift" after the volume correction, on the nodes off the surface only
+    /// (the boundary, and so the volume and the Hausdorff distance, stay); not once the time limit
+    /// is spent.
     OptimizeOptions optimizer = [] {
         OptimizeOptions o;
         o.max_iterations = 60;
