@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "hexsheet/hex/quality_hex.h"
@@ -111,6 +113,9 @@ MaxMinResult lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraint
 namespace hexsheet {
 
 LiftSummary lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraints, double threshold, int rounds) {
+    if (constraints.roles().size() != mesh.vertex_slots())
+        throw std::invalid_argument("lift_worst_hexes: the constraints were made for a mesh with " + std::to_string(constraints.roles().size()) +
+                                    " vertex slots, this mesh has " + std::to_string(mesh.vertex_slots()));
     const auto t0 = std::chrono::steady_clock::now();
     LiftSummary summary;
     summary.min_before = measure_hex_quality(mesh).min_scaled_jacobian;

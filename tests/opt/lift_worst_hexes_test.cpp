@@ -2,6 +2,7 @@
 // Jacobian, never lowers it, and moves only the free vertices (the boundary stays bit for bit).
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
 #include "opt/opt_cases.h"
@@ -77,6 +78,13 @@ TEST(LiftWorstHexes, LeavesFixedVerticesAndDoesNothingAboveTheThreshold) {
     EXPECT_EQ(lift_worst_hexes(mesh, free_inside, min_now, 10).moves, 0u);  // no hex below the threshold
     EXPECT_EQ(lift_worst_hexes(mesh, free_inside, 0.9, 0).moves, 0u);       // no sweeps
     EXPECT_EQ(positions(mesh), before);
+}
+
+TEST(LiftWorstHexes, ConstraintsOfAnotherMeshThrow) {
+    HexMesh mesh = cases::perturbed_grid(4, 0.3);
+    const HexMesh other = cases::perturbed_grid(5, 0.3);
+    const VertexConstraints constraints = make_constraints(other, {}).value();
+    EXPECT_THROW(lift_worst_hexes(mesh, constraints), std::invalid_argument);
 }
 
 TEST(LiftWorstHexes, OptimizeEndsWithIt) {

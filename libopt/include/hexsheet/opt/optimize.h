@@ -174,7 +174,8 @@ struct LiftSummary {
 /// the hexes below `threshold`, for up to `rounds` sweeps. Vertices on the surface or a curve,
 /// fixed ones and free ones kept covering the surface stay where they are, so the boundary (and
 /// every distance to the surface) is unchanged; the mesh's minimum never drops. For a pipeline
-/// that optimises in several runs, once at the end.
+/// that optimises in several runs, once at the end. Throws std::invalid_argument when the
+/// constraints were made for a mesh with another number of vertex slots.
 LiftSummary lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraints, double threshold = 0.5, int rounds = 10);
 
 }  // namespace hexsheet
