@@ -179,7 +179,7 @@ void register_mesh(CLI::App& app) {
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--lift", options->lift,
-                        "Sweeps of the last phase of each optimisation: interior vertices moved one at a time to raise the minimum scaled Jacobian of the hexes below 0.5 around them (0: none)")
+                        "Sweeps of the lift, a stage after the volume correction: nodes off the surface moved one at a time to raise the minimum scaled Jacobian of the hexes below 0.5 around them; the boundary stays (0: none)")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     command->add_option("--untangle-rounds", options->untangle_rounds,

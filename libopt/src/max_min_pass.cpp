@@ -67,7 +67,6 @@ MaxMinResult lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraint
             double best = worst_around(mesh, v);
             if (!(best < threshold)) continue;
             double step = 0.1 * edge_scale(mesh, v);
-            bool moved = false;
             int moves_here = 0;
             for (int h = 0; h < halvings && step > 0.0 && moves_here < max_moves;) {
                 const Vec3 from = mesh.position(v);
@@ -87,14 +86,13 @@ MaxMinResult lift_worst_hexes(HexMesh& mesh, const VertexConstraints& constraint
                 if (found) {
                     ++result.moves;
                     ++moves_here;
-                    moved = true;
                 } else {
                     step *= 0.5;
                     ++h;
                 }
                 if (best >= threshold) break;
             }
-            if (!moved) continue;
+            if (moves_here == 0) continue;
             if (!moved_ever[static_cast<std::size_t>(v.idx())]) {
                 moved_ever[static_cast<std::size_t>(v.idx())] = 1;
                 ++result.vertices;

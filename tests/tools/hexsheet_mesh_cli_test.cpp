@@ -134,6 +134,25 @@ TEST(HexsheetMeshCli, RefineThinReachesTheLibrary) {
     EXPECT_NE(run("mesh " + (dir / "lens.off").string() + " -o " + (dir / "x.vtu").string() + " --refine-thin 1 --refine-budget -1").status, 0);
 }
 
+TEST(HexsheetMeshCli, LiftReachesTheLibrary) {
+    // The lift is a stage of its own by default; --lift 0 leaves it out; negative values are refused.
+    const auto dir = temp_dir();
+    write_sphere_off(dir / "ball.off", 1.0, false);
+    auto has_lift = [&](const std::string& options) {
+        CommandResult r = run("mesh " + (dir / "ball.off").string() + " -o " + (dir / "ball.vtu").string() + " --cells 1500 --json " + options);
+        EXPECT_EQ(r.status, 0) << r.out;
+        auto j = nlohmann::json::parse(r.out, nullptr, false);
+        EXPECT_FALSE(j.is_discarded()) << r.out;
+        if (j.is_discarded()) return false;
+        for (const auto& stage : j["stages"])
+            if (stage.value("name", "") == "lift") return true;
+        return false;
+    };
+    EXPECT_TRUE(has_lift(""));
+    EXPECT_FALSE(has_lift("--lift 0"));
+    EXPECT_NE(run("mesh " + (dir / "ball.off").string() + " -o " + (dir / "x.vtu").string() + " --lift -1").status, 0);
+}
+
 // A unit ball (UV, as write_sphere_off) and a needle 0.16 thick along z from inside it to z = 2,
 // its axis on the line x = y = 0.1: with --size 0.2 the grid's nodes lie on that line (the box
 // is [-1, 1] across, 11 cells of 0.2 from -1.1), so no cell centre lies in the needle (the nearest
